@@ -134,27 +134,32 @@ TEST(PackInContainer, AsManyAsFitAtFullSize) {
   EXPECT_EQ(overlapping_pairs(objects, result), 0);
 }
 
-// Disabled: container packing still depends on heap addresses somewhere below the fit (CGAL's hull
-// order was one such dependence, now removed); the same call gives a different layout in about half
-// the runs of this test. Enable again when the remaining dependence is found.
-TEST(PackInContainer, DISABLED_IsDeterministic) {
-  const std::vector<Mesh> objects{test::icosphere(1), scaled(test::tetrahedron(), 0.5)};
-  ContainerPackingOptions options;
-  options.count = 12;
-  options.iterations = 20;
-  options.seed = 7;
-  Progress p1, p2;
-  const PackResult a = pack_in_container(unit_cube(), objects, options, p1);
-  // Blocks kept alive between the runs move the second run's allocations elsewhere, so that a
-  // result depending on heap addresses (as CGAL's hull order does) would show.
+// Runs `pack` twice, with blocks kept alive in between so that the second run's allocations land
+// elsewhere (a result depending on heap addresses, as CGAL's hull order does, would show), and
+// expects the same layout.
+template <class Pack>
+void expect_repeatable(const Pack& pack) {
+  const PackResult a = pack();
   std::vector<std::vector<char>> held;
   for (size_t size = 16; size < 100000; size = size * 3 + 8) held.emplace_back(size);
-  const PackResult b = pack_in_container(unit_cube(), objects, options, p2);
+  const PackResult b = pack();
   ASSERT_EQ(a.instances.size(), b.instances.size());
   for (size_t k = 0; k < a.instances.size(); ++k) {
     EXPECT_EQ(a.instances[k].source, b.instances[k].source);
     EXPECT_EQ(a.instances[k].matrix, b.instances[k].matrix);
   }
+}
+
+TEST(PackInContainer, IsDeterministic) {
+  const std::vector<Mesh> objects{test::icosphere(1), scaled(test::tetrahedron(), 0.5)};
+  ContainerPackingOptions options;
+  options.count = 12;
+  options.iterations = 20;
+  options.seed = 7;
+  expect_repeatable([&] {
+    Progress progress;
+    return pack_in_container(unit_cube(), objects, options, progress);
+  });
 }
 
 TEST(PackInContainer, RejectsBadInput) {
@@ -209,6 +214,17 @@ TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
     EXPECT_LE(instance_scale(instance), 1.2 * result.scale + 1e-12);
   }
   EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+}
+
+TEST(PackOnSurface, IsDeterministic) {
+  const std::vector<Mesh> tiles{prism(5, 0.15, 0.01), prism(3, 0.2, 0.01)};
+  SurfacePackingOptions options;
+  options.iterations = 12;
+  options.seed = 3;
+  expect_repeatable([&] {
+    Progress progress;
+    return pack_on_surface(test::icosphere(3), tiles, options, progress);
+  });
 }
 
 TEST(PackOnSurface, RejectsBadInput) {
