@@ -68,7 +68,10 @@ void add_pack_commands(CLI::App& app, Context& context) {
   add_arguments(pack_surface, *surface, "BASE", "Base surface mesh");
   pack_surface->add_option("--scale-range", *scale_range, "Range of each tile's own scale factor")->expected(2);
   pack_surface->add_option("--iterations", surface->iterations, "Partition-and-fit iterations")->check(CLI::PositiveNumber);
-  pack_surface->callback([&context, surface, scale_range] {
+  auto align = std::make_shared<bool>(false);
+  pack_surface->add_flag("--align-to-curvature", *align,
+                         "Turn the tiles' X axes along the direction of least curvature of the surface");
+  pack_surface->callback([&context, surface, scale_range, align] {
     const Mesh base = read_input_mesh(surface->base);
     const std::vector<Mesh> tiles = read_objects(surface->objects);
     SurfacePackingOptions options;
@@ -77,6 +80,7 @@ void add_pack_commands(CLI::App& app, Context& context) {
     options.min_scale = (*scale_range)[0];
     options.max_scale = (*scale_range)[1];
     options.iterations = surface->iterations;
+    options.align_to_curvature = *align;
     options.seed = surface->seed;
     options.threads = context.threads;
     write_result(surface->output, pack_on_surface(base, tiles, options, context.progress), "coverage");
@@ -87,13 +91,16 @@ void add_pack_commands(CLI::App& app, Context& context) {
   auto* pack_volume = app.add_subcommand("pack-volume", "Pack objects densely inside a closed container");
   add_arguments(pack_volume, *volume, "CONTAINER", "Closed container mesh");
   pack_volume->add_option("--iterations", volume->iterations, "Partition-and-fit iterations")->check(CLI::PositiveNumber);
-  pack_volume->callback([&context, volume] {
+  auto fixed_orientation = std::make_shared<bool>(false);
+  pack_volume->add_flag("--no-rotate", *fixed_orientation, "Keep the objects' orientation (no 3D rotation)");
+  pack_volume->callback([&context, volume, fixed_orientation] {
     const Mesh container = read_input_mesh(volume->base);
     const std::vector<Mesh> objects = read_objects(volume->objects);
     ContainerPackingOptions options;
     options.count = volume->count;
     options.gap = volume->gap;
     options.iterations = volume->iterations;
+    options.rotate = !*fixed_orientation;
     options.seed = volume->seed;
     options.threads = context.threads;
     write_result(volume->output, pack_in_container(container, objects, options, context.progress), "density");

@@ -53,7 +53,8 @@ void bind_pack(py::module_& m) {
   m.def(
       "pack_on_surface",
       [](py::handle V, py::handle F, py::handle tiles, int count, double gap, std::pair<double, double> scale_range,
-         int iterations, py::object directions, unsigned seed, int threads, py::object progress) {
+         int iterations, py::object directions, bool align_to_curvature, unsigned seed, int threads,
+         py::object progress) {
         const Mesh base = to_mesh(V, F);
         const std::vector<Mesh> meshes = meshes_from(tiles, "tiles");
         SurfacePackingOptions options;
@@ -62,6 +63,7 @@ void bind_pack(py::module_& m) {
         std::tie(options.min_scale, options.max_scale) = scale_range;
         options.iterations = iterations;
         if (!directions.is_none()) options.directions = to_matrix(directions, "directions", 3);
+        options.align_to_curvature = align_to_curvature;
         options.seed = seed;
         options.threads = threads;
         const PackResult result = run_released(std::move(progress), [&](Progress& p) {
@@ -71,13 +73,14 @@ void bind_pack(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("tiles"), py::kw_only(), py::arg("count") = 0, py::arg("gap") = 0.0,
       py::arg("scale_range") = std::make_pair(0.8, 1.2), py::arg("iterations") = 40, py::arg("directions") = py::none(),
-      py::arg("seed") = 1, py::arg("threads") = 0, py::arg("progress") = py::none(),
+      py::arg("align_to_curvature") = false, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("progress") = py::none(),
       R"doc(
 Tile mosaic on the surface (V, F): tiles are (V, F) pairs whose footprint is their outline in their
 local XY plane. Without ``count``, as many tiles as fit, each at a scale within ``scale_range``;
 with it, exactly ``count`` tiles (tile k is ``tiles[k % len(tiles)]``) at the largest common scale
 times each one's factor within the range. ``directions`` (one 3D vector per base vertex) turns the
-tiles' X axes along a field.
+tiles' X axes along a field; without it, ``align_to_curvature`` turns them along the direction of
+least curvature wherever the surface bends more one way than the other.
 
 Returns a dict: sources (n,) int32 tile indices, matrices (n, 4, 4) float64 object-to-world
 matrices, scale (the common scale; 1 without a count), coverage (tile area / surface area),

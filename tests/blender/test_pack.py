@@ -111,6 +111,46 @@ def test_pack_on_surface_places_tiles_on_the_sphere():
         assert normal.dot(centre) / np.linalg.norm(normal) > 0.99
 
 
+def unit_x_axes(copies):
+    X = np.array([tuple(copy.matrix_world.col[0][:3]) for copy in copies])
+    return X / np.linalg.norm(X, axis=1)[:, None]
+
+
+def test_pack_on_surface_aligns_tiles():
+    fresh_scene()
+    tile = new_object("Tile", lambda: bpy.ops.mesh.primitive_circle_add(vertices=5, radius=0.15, fill_type="NGON"))
+    bpy.context.scene.collection.objects.unlink(tile)
+    collection_of("Tiles", tile)
+    tube = new_object("Tube", lambda: bpy.ops.mesh.primitive_cylinder_add(
+        vertices=48, radius=1.0, depth=3.0, end_fill_type="NOTHING"))
+    # Rings 0.25 apart along the tube, so that its curvature can be fitted.
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.mesh.subdivide(number_cuts=11)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    V = np.array([tuple(v.co) for v in tube.data.vertices])
+    around = tube.data.attributes.new("Around", "FLOAT_VECTOR", "POINT")
+    around.data.foreach_set("vector", np.c_[-V[:, 1], V[:, 0], np.zeros(len(V))].ravel())
+    bt.activate("Tube")
+
+    def packed(**options):
+        before = set(bpy.data.collections.keys())
+        assert bpy.ops.tessa.pack_on_surface(collection="Tiles", iterations=8, **options) == {"FINISHED"}
+        copies = list(bpy.data.collections[(set(bpy.data.collections.keys()) - before).pop()].objects)
+        assert len(copies) > 20
+        return copies
+
+    along = packed(align="CURVATURE")
+    assert np.all(np.abs(unit_x_axes(along)[:, 2]) > 0.99)
+    copies = packed(align="ATTRIBUTE", direction_attribute="Around")
+    centres = np.array([tuple(copy.matrix_world.translation) for copy in copies])
+    expected = np.c_[-centres[:, 1], centres[:, 0], np.zeros(len(centres))]
+    expected /= np.linalg.norm(expected, axis=1)[:, None]
+    assert np.all(np.einsum("ij,ij->i", unit_x_axes(copies), expected) > 0.99)
+    with bt.operator_error("no vector attribute on its vertices named 'Missing'"):
+        bpy.ops.tessa.pack_on_surface(collection="Tiles", align="ATTRIBUTE", direction_attribute="Missing")
+
+
 def test_operators_are_registered_with_a_panel():
     assert "UNDO" in bpy.types.TESSA_OT_pack_on_surface.bl_options
     assert "REGISTER" in bpy.types.TESSA_OT_pack_in_volume.bl_options

@@ -216,6 +216,23 @@ TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
   EXPECT_EQ(overlapping_pairs(tiles, result), 0);
 }
 
+TEST(PackOnSurface, AlignsTilesWithTheLeastCurvature) {
+  // On a cylinder around the Z axis the direction of least curvature is the axis itself.
+  const Mesh cylinder = test::grid(48, 24, true, false, [](double u, double v) {
+    return Eigen::Vector3d(std::cos(2 * M_PI * u), std::sin(2 * M_PI * u), 3 * v);
+  });
+  const std::vector<Mesh> tiles{prism(5, 0.2, 0.01)};
+  SurfacePackingOptions options;
+  options.iterations = 10;
+  options.align_to_curvature = true;
+  Progress progress;
+  const PackResult result = pack_on_surface(cylinder, tiles, options, progress);
+  ASSERT_GT(result.instances.size(), 20u);
+  for (const PackInstance& instance : result.instances)
+    EXPECT_GT(std::abs(instance.matrix.topLeftCorner<3, 3>().col(0).normalized().z()), 0.99);
+  EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+}
+
 TEST(PackOnSurface, IsDeterministic) {
   const std::vector<Mesh> tiles{prism(5, 0.15, 0.01), prism(3, 0.2, 0.01)};
   SurfacePackingOptions options;

@@ -73,6 +73,33 @@ def test_surface_packing_tiles_the_sphere():
     assert 0.4 < result["coverage"] < 1
 
 
+def cylinder(n=32, height=3.0):
+    """An open tube of radius 1 around the Z axis."""
+    return grid(n, n // 2, True, False, lambda u, v: np.stack(
+        [np.cos(2 * np.pi * u), np.sin(2 * np.pi * u), height * v], axis=1))
+
+
+def x_axes(result):
+    return result["matrices"][:, :3, 0] / np.linalg.norm(result["matrices"][:, :3, 0], axis=1)[:, None]
+
+
+def test_surface_tiles_follow_the_directions():
+    V, F = cylinder()
+    # Around the tube: the tiles' X axes turn with it.
+    around = np.stack([-V[:, 1], V[:, 0], np.zeros(len(V))], axis=1)
+    result = tessa.pack_on_surface(V, F, [hexagon()], iterations=8, directions=around)
+    centres = result["matrices"][:, :3, 3]
+    expected = np.stack([-centres[:, 1], centres[:, 0], np.zeros(len(centres))], axis=1)
+    expected /= np.linalg.norm(expected, axis=1)[:, None]
+    assert len(centres) > 20
+    assert np.all(np.einsum("ij,ij->i", x_axes(result), expected) > 0.99)
+    # Along the direction of least curvature: the tube's axis.
+    aligned = tessa.pack_on_surface(V, F, [hexagon()], iterations=8, align_to_curvature=True)
+    assert np.all(np.abs(x_axes(aligned)[:, 2]) > 0.99)
+    free = tessa.pack_on_surface(V, F, [hexagon()], iterations=8)
+    assert not np.all(np.abs(x_axes(free)[:, 2]) > 0.99)
+
+
 def test_errors_are_input_errors():
     with pytest.raises(tessa.InputError, match="no objects"):
         tessa.pack_in_container(*CUBE, [])
@@ -100,6 +127,23 @@ def test_cli_writes_the_instances(tmp_path):
     module = tessa.pack_in_container(*CUBE, [TETRAHEDRON], count=4, iterations=20, seed=2)
     assert np.allclose([i["matrix"] for i in written["instances"]], module["matrices"])
     assert json.loads(run.stdout)["instances"] == 4
+
+    fixed = subprocess.run([str(TESSA), "pack-volume", tmp_path / "cube.obj", tmp_path / "tet.obj", "-o", out,
+                            "--count", "4", "--iterations", "10", "--no-rotate"],
+                           capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert fixed.returncode == 0, fixed.stderr
+    for instance in json.loads(out.read_text())["instances"]:
+        linear = np.array(instance["matrix"])[:3, :3]
+        assert np.allclose(linear, linear[0, 0] * np.eye(3))
+
+    tessa.write_mesh(str(tmp_path / "tube.obj"), *cylinder())
+    tessa.write_mesh(str(tmp_path / "hexagon.obj"), *hexagon())
+    along = subprocess.run([str(TESSA), "pack-surface", tmp_path / "tube.obj", tmp_path / "hexagon.obj", "-o", out,
+                            "--iterations", "8", "--align-to-curvature"],
+                           capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert along.returncode == 0, along.stderr
+    axes = np.array([instance["matrix"] for instance in json.loads(out.read_text())["instances"]])[:, :3, 0]
+    assert np.all(np.abs(axes[:, 2]) > 0.99 * np.linalg.norm(axes, axis=1))
 
     bad = subprocess.run([str(TESSA), "pack-surface", tmp_path / "cube.obj", tmp_path / "tet.obj", "-o", out,
                           "--scale-range", "2", "1"], capture_output=True, text=True, timeout=300,

@@ -12,6 +12,7 @@ import dataclasses
 
 import bpy
 import mathutils
+import numpy as np
 
 from .. import jobs, meshio, native
 
@@ -94,7 +95,7 @@ their local XY planes), without overlap"""
     job_label = "Tessa tile mosaic"
     result_label = "mosaic"
     measure_label = "coverage"
-    option_names = ("count", "gap", "min_scale", "max_scale", "iterations", "seed")
+    option_names = ("count", "gap", "min_scale", "max_scale", "iterations", "seed", "align")
 
     min_scale: bpy.props.FloatProperty(name="Min Scale", min=0.01, default=0.8,
                                        description="Smallest scale factor of a tile")
@@ -103,9 +104,38 @@ their local XY planes), without overlap"""
     iterations: bpy.props.IntProperty(name="Iterations", min=1, default=40,
                                       description="Partition-and-fit iterations")
 
+    align: bpy.props.EnumProperty(
+        name="Align", default="NONE",
+        items=[("NONE", "None", "Tiles turn freely to fit"),
+               ("CURVATURE", "Curvature", "Tiles' X axes along the direction of least curvature, where the surface "
+                                          "bends more one way than the other"),
+               ("ATTRIBUTE", "Attribute", "Tiles' X axes along a vector attribute of the base's vertices")],
+        description="What turns the tiles")
+    direction_attribute: bpy.props.StringProperty(
+        name="Direction", description="A vector attribute on the base's vertices (Align: Attribute)")
+
+    def draw(self, context):
+        super().draw(context)
+        if self.align == "ATTRIBUTE" and context.active_object is not None:
+            self.layout.prop_search(self, "direction_attribute", context.active_object.data, "attributes")
+
     def native_options(self):
         return {"count": self.count, "gap": self.gap, "scale_range": (self.min_scale, self.max_scale),
-                "iterations": self.iterations, "seed": self.seed}
+                "iterations": self.iterations, "seed": self.seed, "align_to_curvature": self.align == "CURVATURE"}
+
+    def gather(self, context):
+        inputs = super().gather(context)
+        if self.align == "ATTRIBUTE":
+            inputs.options["directions"] = self.directions(context.active_object, context.evaluated_depsgraph_get())
+        return inputs
+
+    def directions(self, base, depsgraph):
+        with meshio.evaluated_mesh(base, depsgraph) as mesh:
+            attribute = mesh.attributes.get(self.direction_attribute)
+            if attribute is None or attribute.domain != "POINT" or attribute.data_type != "FLOAT_VECTOR":
+                raise native.InputError("'%s' has no vector attribute on its vertices named '%s' (Direction)"
+                                        % (base.name, self.direction_attribute))
+            return meshio.read_attribute(mesh, self.direction_attribute).astype(np.float64)
 
     @staticmethod
     def compute(inputs, progress):

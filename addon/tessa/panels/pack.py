@@ -4,7 +4,8 @@ tessa.pack_in_volume (their last-used properties, as in the redo panel and F3), 
 import bpy
 from .sidebar import SidebarPanel
 
-OPERATORS = (("tessa.pack_on_surface", "On surface", ("count", "gap", "min_scale", "max_scale"), "MOD_TRIANGULATE"),
+OPERATORS = (("tessa.pack_on_surface", "On surface", ("count", "gap", "min_scale", "max_scale", "align"),
+              "MOD_TRIANGULATE"),
              ("tessa.pack_in_volume", "In volume", ("count", "gap", "rotate"), "MOD_PHYSICS"))
 
 
@@ -27,4 +28,6 @@ class VIEW3D_PT_tessa_pack(SidebarPanel, bpy.types.Panel):
             column = box.column(align=True)
             for name in names + ("seed",):
                 column.prop(settings, name)
+            if getattr(settings, "align", None) == "ATTRIBUTE":
+                column.prop_search(settings, "direction_attribute", obj.data, "attributes")
             box.operator(operator, icon=icon).collection = settings.collection

@@ -46,6 +46,9 @@ struct SurfacePackingOptions {
   int iterations = 40;    // partition-and-fit iterations
   // Empty, or one direction per base vertex (n×3): tiles turn their local X axis along it.
   Eigen::MatrixXd directions;
+  // Without `directions`: tiles turn their local X axis along the direction of least curvature
+  // (curvature.h), where the surface is clearly more curved one way than the other.
+  bool align_to_curvature = false;
   unsigned seed = 1;
   int threads = 0;        // 0: all cores
 };

@@ -21,6 +21,7 @@
 #include "lloyd.h"
 #include "random.h"
 #include "tessa/closest_point.h"
+#include "tessa/curvature.h"
 #include "tessa/errors.h"
 #include "tessa/pack.h"
 #include "tessa/parallel.h"
@@ -35,6 +36,8 @@ using Points = RestrictedVoronoiDiagram<3>::Points;
 
 constexpr int kOutlineSites = 32;      // sites on each tile's outline
 constexpr int kSearchEvaluations = 60; // scale evaluations of one tile's pattern search
+// Principal directions of a field this anisotropic or more align tiles (curvature.h's measure).
+constexpr double kAligningAnisotropy = 0.2;
 
 // A placed tile: its anchor on the surface (where the footprint's centroid lies), the surface
 // normal there, the direction of its local X axis, and its scale.
@@ -43,6 +46,7 @@ struct Tile {
   Eigen::Vector3d anchor, normal, axis;
   double scale = 0;
   double fitted = 0;  // largest scale its region allowed at the last fit
+  bool aligned = false;  // its axis follows the direction field
 };
 
 // Where the tile moves in its tangent plane, how far it turns, and the scale it can take there.
@@ -76,6 +80,15 @@ class SurfacePacker {
     // Region boundaries are sampled much more finely than the outline sites, so that no sharp tile
     // corner slips between two samples.
     spacing_ = radius * 2 * M_PI / (8.0 * kOutlineSites);
+    if (options.directions.rows() > 0) {
+      directions_ = options.directions;
+    } else if (options.align_to_curvature) {
+      // Weighted by the anisotropy, so that flat and umbilic regions, where the principal
+      // directions mean nothing, leave the tiles free to turn.
+      const CurvatureField field = curvature_field(base.V, base.F);
+      directions_ = field.direction2.array().colwise() * (field.anisotropy.array() > kAligningAnisotropy).cast<double>();
+      line_field_ = true;
+    }
     sample_surface();
   }
 
@@ -104,7 +117,7 @@ class SurfacePacker {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t t = range.begin(); t < range.end(); ++t) {
         progress_.check();
-        moves[t] = best_move(tiles[t].source, chart(tiles[t], boundaries[t]));
+        moves[t] = best_move(tiles[t].source, tiles[t], chart(tiles[t], boundaries[t]));
       }
     });
     for (size_t t = 0; t < tiles.size(); ++t) {
@@ -127,7 +140,7 @@ class SurfacePacker {
       const auto obstacles = chart(tile, boundaries_[t]);
       for (int other = 0; other < int(footprints_.size()) && tile.fitted < min_scale; ++other) {
         if (other == tile.source) continue;
-        const Move move = best_move(other, obstacles);
+        const Move move = best_move(other, tile, obstacles);
         if (move.scale < min_scale) continue;
         tile.source = other;
         tile.fitted = move.scale;
@@ -163,7 +176,7 @@ class SurfacePacker {
         const auto obstacles = chart(tile, boundaries_[t]);
         for (int other = 0; other < int(footprints_.size()); ++other) {
           if (other == tile.source) continue;
-          const Move move = best_move(other, obstacles);
+          const Move move = best_move(other, tile, obstacles);
           if (move.scale < min_scale || covered(other, move.scale) <= best) continue;
           best = covered(other, move.scale);
           chosen[t] = {other, move};
@@ -217,7 +230,7 @@ class SurfacePacker {
         if ((q - tile.anchor).squaredNorm() < reach * reach) near.push_back(q);
       for (const Eigen::Vector3d& q : boundary_points_)
         if ((q - tile.anchor).squaredNorm() < reach * reach) near.push_back(q);
-      const Move move = best_move(source, chart(tile, near));
+      const Move move = best_move(source, tile, chart(tile, near));
       if (move.scale < min_scale) continue;
       place(tile, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis),
             move.turn, true);
@@ -308,11 +321,16 @@ class SurfacePacker {
     if (normal.squaredNorm() == 0) normal = Eigen::Vector3d::UnitZ();
     normal.normalize();
     Eigen::Vector3d axis = keep_axis ? tile.axis : Eigen::Vector3d::UnitX();
-    if (options_.directions.rows() > 0) {
+    tile.aligned = false;
+    if (directions_.rows() > 0) {
+      // A line field's directions have no sign: each corner's is taken on the side of the first's.
+      const Eigen::Vector3d first = directions_.row(base_.F(hit.facet, 0)).transpose();
       Eigen::Vector3d field = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k)
-        field += hit.barycentric[k] * options_.directions.row(base_.F(hit.facet, k)).transpose();
-      if ((field - field.dot(normal) * normal).squaredNorm() > 1e-24) axis = field;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d d = directions_.row(base_.F(hit.facet, k)).transpose();
+        field += hit.barycentric[k] * (line_field_ && d.dot(first) < 0 ? -d : d);
+      }
+      if ((field - field.dot(normal) * normal).squaredNorm() > 1e-24) axis = field, tile.aligned = true;
     }
     axis -= axis.dot(normal) * normal;
     if (axis.squaredNorm() < 1e-12) axis = normal.unitOrthogonal();
@@ -346,14 +364,14 @@ class SurfacePacker {
     return std::isfinite(scale) ? scale : 0;
   }
 
-  // Pattern search over the offset and turn (the turn only without a direction field), from
-  // where the tile is, for the largest scale.
-  Move best_move(int source, const std::vector<Eigen::Vector2d>& points) const {
+  // Pattern search over the offset and, for a tile the direction field does not align, the turn,
+  // from where the tile is, for the largest scale.
+  Move best_move(int source, const Tile& tile, const std::vector<Eigen::Vector2d>& points) const {
     Move best;
     best.scale = scale_at(source, best, points);
     const double size = footprints_[size_t(source)].radius * std::max(best.scale, options_.min_scale * 0.25);
     double step = 0.2 * size, turn_step = 0.2;
-    const bool turns = options_.directions.rows() == 0;
+    const bool turns = !tile.aligned;
     for (int evaluations = 0; evaluations < kSearchEvaluations && step > 1e-4 * size;) {
       bool improved = false;
       const Move candidates[6] = {
@@ -429,6 +447,8 @@ class SurfacePacker {
   ClosestPoint closest_;
   RestrictedVoronoiDiagram<3> rvd_;
   Eigen::MatrixXd vertex_normals_;
+  Eigen::MatrixXd directions_;  // empty, or one per base vertex
+  bool line_field_ = false;     // directions_ are lines (no sign), as principal directions are
   std::vector<std::pair<int, int>> boundary_edges_;
   std::vector<Eigen::Vector3d> boundary_points_;
   std::vector<std::vector<Eigen::Vector3d>> boundaries_;
