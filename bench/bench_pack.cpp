@@ -4,10 +4,13 @@
 // test (CGAL) of the placed meshes shrunk by 1% of their size. Blender's rigid-body drop and settle
 // is the other baseline, in bench_pack_blender.py.
 //
+// With a gap, every pair's separation (the exact distance between their triangles) is measured.
+//
 //   bench_pack [MESH_DIR [CASE]]   MESH_DIR holds spot.obj and bunny.off (default: ../shared/data/meshes);
 //                                  CASE runs only the cases whose name contains it
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
+#include <CGAL/squared_distance_3.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Geometry>
@@ -173,6 +176,68 @@ int overlaps(const std::vector<Mesh>& objects, const std::vector<PackInstance>& 
   return count;
 }
 
+struct PlacedTriangles {
+  std::vector<Kernel::Triangle_3> triangles;
+  std::vector<Eigen::AlignedBox3d> boxes;
+  Eigen::AlignedBox3d box;
+};
+
+PlacedTriangles placed_triangles(const Mesh& mesh, const Eigen::Matrix4d& matrix) {
+  const Eigen::MatrixXd V = (matrix.topLeftCorner<3, 3>() * mesh.V.transpose()).colwise() + matrix.topRightCorner<3, 1>();
+  PlacedTriangles out;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    Eigen::AlignedBox3d box;
+    Kernel::Point_3 p[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d q = V.col(mesh.F(f, k));
+      p[k] = Kernel::Point_3(q.x(), q.y(), q.z());
+      box.extend(q);
+    }
+    out.triangles.emplace_back(p[0], p[1], p[2]);
+    out.boxes.push_back(box);
+    out.box.extend(box);
+  }
+  return out;
+}
+
+// The distance between two placed meshes (0 when they meet), computed exactly between the
+// triangles that come within `reach` of each other; `reach` when none does.
+double separation(const PlacedTriangles& a, const PlacedTriangles& b, double reach) {
+  auto near = [&](const PlacedTriangles& m, const Eigen::AlignedBox3d& other) {
+    std::vector<size_t> kept;
+    const Eigen::AlignedBox3d grown(other.min().array() - reach, other.max().array() + reach);
+    for (size_t t = 0; t < m.triangles.size(); ++t)
+      if (grown.intersects(m.boxes[t])) kept.push_back(t);
+    return kept;
+  };
+  double closest = reach * reach;
+  for (const size_t s : near(a, b.box))
+    for (const size_t t : near(b, a.box)) {
+      const Eigen::Vector3d gap = (a.boxes[s].min() - b.boxes[t].max()).cwiseMax(b.boxes[t].min() - a.boxes[s].max());
+      if (gap.cwiseMax(0.0).squaredNorm() >= closest) continue;
+      closest = std::min(closest, CGAL::to_double(CGAL::squared_distance(a.triangles[s], b.triangles[t])));
+    }
+  return std::sqrt(closest);
+}
+
+// The smallest separation among the placed pairs, and the number of pairs closer than the gap
+// less 1% of the smaller object's size (its bounding-box diagonal).
+std::pair<double, int> separations(const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances,
+                                   double gap) {
+  std::vector<PlacedTriangles> placed;
+  for (const PackInstance& i : instances) placed.push_back(placed_triangles(objects[size_t(i.source)], i.matrix));
+  double smallest = std::numeric_limits<double>::infinity();
+  int short_pairs = 0;
+  for (size_t a = 0; a < placed.size(); ++a)
+    for (size_t b = a + 1; b < placed.size(); ++b) {
+      const double size = std::min(placed[a].box.diagonal().norm(), placed[b].box.diagonal().norm());
+      const double d = separation(placed[a], placed[b], 2 * gap);
+      smallest = std::min(smallest, d);
+      short_pairs += d < gap - 0.01 * size;
+    }
+  return {smallest, short_pairs};
+}
+
 // Instances with a vertex outside the unit cube.
 int outside_cube(const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances) {
   int count = 0;
@@ -303,6 +368,34 @@ void container_case(const char* name, const std::vector<Mesh>& objects, int coun
   std::fflush(stdout);
 }
 
+// A packing with a gap: the smallest separation found among the pairs, and the pairs closer than
+// the gap less 1% of their size.
+void gap_case(const char* name, const PackResult& result, const std::vector<Mesh>& objects, double gap) {
+  const auto [smallest, short_pairs] = separations(objects, result.instances, gap);
+  std::printf("| %-36s | %4zu | %6.1f%% | %6.3f | %8.4f | %5d | %6.1f |\n", name, result.instances.size(),
+              100 * result.coverage, gap, smallest, short_pairs, result.seconds);
+  std::fflush(stdout);
+}
+
+void gap_cases(const Mesh& sphere, const std::vector<Mesh>& tiles, double gap) {
+  std::printf("\nWith a gap: the smallest exact distance between two placed objects, and the pairs closer than "
+              "the gap less 1%% of their size\n\n");
+  std::printf("| %-36s | n    | cover   | gap    | smallest | short | s      |\n|---|---|---|---|---|---|---|\n", "case");
+  Progress progress;
+  if (std::string("convex tiles on a sphere, gap").find(only) != std::string::npos) {
+    SurfacePackingOptions options;
+    options.gap = gap;
+    gap_case("convex tiles on a sphere, gap", pack_on_surface(sphere, tiles, options, progress), tiles, gap);
+  }
+  if (std::string("icospheres, gap").find(only) != std::string::npos) {
+    ContainerPackingOptions options;
+    options.count = 100;
+    options.gap = gap;
+    const std::vector<Mesh> balls{icosphere(2)};
+    gap_case("icospheres, gap", pack_in_container(cube(), balls, options, progress), balls, gap);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -316,7 +409,8 @@ int main(int argc, char** argv) {
   std::printf("Tile mosaics (as many as fit, scale range 0.8–1.2, gap 0); overlaps: pairs meeting after a 1%% shrink\n\n");
   std::printf("| %-38s | tiles | cover   | seconds | over |\n|---|---|---|---|---|\n", "case");
   const Mesh sphere = icosphere(4);
-  surface_case("convex tiles on a sphere", sphere, convex_tiles(6, 0.12, random));
+  const std::vector<Mesh> convex = convex_tiles(6, 0.12, random);
+  surface_case("convex tiles on a sphere", sphere, convex);
   const Mesh spot = shared ? normalised(read_mesh((meshes / "spot.obj").string()), 2.0) : Mesh{};
   if (shared) surface_case("convex tiles on spot.obj", spot, convex_tiles(6, 0.08, random));
   surface_case("concave tiles (star, leaf) on a sphere", sphere, concave_tiles(0.15));
@@ -335,6 +429,7 @@ int main(int argc, char** argv) {
     mixed.push_back(normalised(read_mesh((meshes / "bunny.off").string()), 1.6));
   }
   container_case(shared ? "mixed: torus, ellipsoid, spot, bunny" : "mixed: torus, ellipsoid", mixed, 60);
+  gap_cases(sphere, convex, 0.01);
   getloadavg(load_after, 3);
   std::printf("\nload average (1, 5, 15 min) before: %.1f %.1f %.1f, after: %.1f %.1f %.1f\n", load_before[0],
               load_before[1], load_before[2], load_after[0], load_after[1], load_after[2]);
