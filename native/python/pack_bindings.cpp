@@ -47,6 +47,17 @@ py::dict result_dict(const PackResult& result, const char* measure) {
   return out;
 }
 
+// The core's layout callback for a Python `preview(layout)`, called with the GIL held and the layout
+// as result_dict gives it; an exception in `preview` ends the packing with that exception. Holds a
+// reference, so that copies of the callback never copy the Python object without the GIL.
+LayoutCallback layout_callback(const py::object& preview, const char* measure) {
+  if (preview.is_none()) return {};
+  return [&preview, measure](const PackResult& layout) {
+    py::gil_scoped_acquire gil;
+    preview(result_dict(layout, measure));
+  };
+}
+
 }  // namespace
 
 void bind_pack(py::module_& m) {
@@ -54,7 +65,7 @@ void bind_pack(py::module_& m) {
       "pack_on_surface",
       [](py::handle V, py::handle F, py::handle tiles, int count, double gap, std::pair<double, double> scale_range,
          int iterations, py::object directions, bool align_to_curvature, unsigned seed, int threads,
-         py::object progress) {
+         py::object preview, py::object progress) {
         const Mesh base = to_mesh(V, F);
         const std::vector<Mesh> meshes = meshes_from(tiles, "tiles");
         SurfacePackingOptions options;
@@ -64,6 +75,7 @@ void bind_pack(py::module_& m) {
         options.iterations = iterations;
         if (!directions.is_none()) options.directions = to_matrix(directions, "directions", 3);
         options.align_to_curvature = align_to_curvature;
+        options.on_layout = layout_callback(preview, "coverage");
         options.seed = seed;
         options.threads = threads;
         const PackResult result = run_released(std::move(progress), [&](Progress& p) {
@@ -73,14 +85,17 @@ void bind_pack(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("tiles"), py::kw_only(), py::arg("count") = 0, py::arg("gap") = 0.0,
       py::arg("scale_range") = std::make_pair(0.8, 1.2), py::arg("iterations") = 40, py::arg("directions") = py::none(),
-      py::arg("align_to_curvature") = false, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("progress") = py::none(),
+      py::arg("align_to_curvature") = false, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("preview") = py::none(),
+      py::arg("progress") = py::none(),
       R"doc(
 Tile mosaic on the surface (V, F): tiles are (V, F) pairs whose footprint is their outline in their
 local XY plane. Without ``count``, as many tiles as fit, each at a scale within ``scale_range``;
 with it, exactly ``count`` tiles (tile k is ``tiles[k % len(tiles)]``) at the largest common scale
 times each one's factor within the range. ``directions`` (one 3D vector per base vertex) turns the
 tiles' X axes along a field; without it, ``align_to_curvature`` turns them along the direction of
-least curvature wherever the surface bends more one way than the other.
+least curvature wherever the surface bends more one way than the other. ``preview``, a callable, is
+called with the current layout (a dict as below; iterations and seconds 0) after each
+iteration, on the packing's thread.
 
 Returns a dict: sources (n,) int32 tile indices, matrices (n, 4, 4) float64 object-to-world
 matrices, scale (the common scale; 1 without a count), coverage (tile area / surface area),
@@ -89,7 +104,7 @@ iterations, seconds.)doc");
   m.def(
       "pack_in_container",
       [](py::handle V, py::handle F, py::handle objects, int count, double gap, int iterations, bool rotate,
-         unsigned seed, int threads, py::object progress) {
+         unsigned seed, int threads, py::object preview, py::object progress) {
         const Mesh container = to_mesh(V, F);
         const std::vector<Mesh> meshes = meshes_from(objects, "objects");
         ContainerPackingOptions options;
@@ -97,6 +112,7 @@ iterations, seconds.)doc");
         options.gap = gap;
         options.iterations = iterations;
         options.rotate = rotate;
+        options.on_layout = layout_callback(preview, "density");
         options.seed = seed;
         options.threads = threads;
         const PackResult result = run_released(std::move(progress), [&](Progress& p) {
@@ -106,11 +122,12 @@ iterations, seconds.)doc");
       },
       py::arg("V"), py::arg("F"), py::arg("objects"), py::kw_only(), py::arg("count") = 0, py::arg("gap") = 0.0,
       py::arg("iterations") = 150, py::arg("rotate") = true, py::arg("seed") = 1, py::arg("threads") = 0,
-      py::arg("progress") = py::none(),
+      py::arg("preview") = py::none(), py::arg("progress") = py::none(),
       R"doc(
 Dense packing of objects ((V, F) pairs) in the closed container (V, F). Without ``count``, as many
 as fit at full size; with it, exactly ``count`` (object k is ``objects[k % len(objects)]``) at the
-largest common scale. ``rotate=False`` keeps the objects' orientation.
+largest common scale. ``rotate=False`` keeps the objects' orientation. ``preview`` as for
+pack_on_surface.
 
 Returns a dict: sources (n,) int32, matrices (n, 4, 4) float64 object-to-world matrices, scale,
 density (object volume / container volume), iterations, seconds.)doc");

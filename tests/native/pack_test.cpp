@@ -162,6 +162,28 @@ TEST(PackInContainer, IsDeterministic) {
   });
 }
 
+TEST(PackInContainer, ShowsEachLayoutAndStopsWhenThePreviewThrows) {
+  ContainerPackingOptions options;
+  options.count = 6;
+  options.iterations = 10;
+  std::vector<PackResult> layouts;
+  options.on_layout = [&](const PackResult& layout) { layouts.push_back(layout); };
+  Progress progress;
+  const std::vector<Mesh> objects{test::icosphere(1)};
+  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  ASSERT_GE(layouts.size(), size_t(options.iterations / 2));
+  for (const PackResult& layout : layouts) {
+    ASSERT_EQ(layout.instances.size(), 6u);
+    EXPECT_EQ(overlapping_pairs(objects, layout), 0);
+  }
+  // The best layout shown is the result.
+  double best = 0;
+  for (const PackResult& layout : layouts) best = std::max(best, layout.scale);
+  EXPECT_EQ(result.scale, best);
+  options.on_layout = [](const PackResult&) { throw std::runtime_error("preview closed"); };
+  EXPECT_THROW(pack_in_container(unit_cube(), objects, options, progress), std::runtime_error);
+}
+
 TEST(PackInContainer, RejectsBadInput) {
   Progress progress;
   ContainerPackingOptions options;
@@ -231,6 +253,21 @@ TEST(PackOnSurface, AlignsTilesWithTheLeastCurvature) {
   for (const PackInstance& instance : result.instances)
     EXPECT_GT(std::abs(instance.matrix.topLeftCorner<3, 3>().col(0).normalized().z()), 0.99);
   EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+}
+
+TEST(PackOnSurface, ShowsALayoutAfterEachIteration) {
+  SurfacePackingOptions options;
+  options.iterations = 6;
+  int shown = 0;
+  options.on_layout = [&](const PackResult& layout) {
+    ++shown;
+    EXPECT_FALSE(layout.instances.empty());
+    EXPECT_GT(layout.coverage, 0);
+    EXPECT_LT(layout.coverage, 1);
+  };
+  Progress progress;
+  pack_on_surface(test::icosphere(3), {prism(6, 0.2, 0.01)}, options, progress);
+  EXPECT_EQ(shown, options.iterations);
 }
 
 TEST(PackOnSurface, IsDeterministic) {

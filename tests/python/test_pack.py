@@ -100,6 +100,23 @@ def test_surface_tiles_follow_the_directions():
     assert not np.all(np.abs(x_axes(free)[:, 2]) > 0.99)
 
 
+def test_preview_sees_each_layout():
+    layouts = []
+    result = tessa.pack_in_container(*CUBE, [TETRAHEDRON], count=4, iterations=10, preview=layouts.append)
+    assert len(layouts) >= 5
+    assert all(layout["matrices"].shape == (4, 4, 4) and 0 < layout["density"] < 1 for layout in layouts)
+    assert max(layout["scale"] for layout in layouts) == result["scale"]
+    shown = []
+    tessa.pack_on_surface(*sphere(16), [hexagon()], iterations=4, preview=lambda layout: shown.append(layout["coverage"]))
+    assert len(shown) == 4 and all(0 < c < 1 for c in shown)
+
+    def closed(layout):
+        raise KeyError("preview window closed")
+
+    with pytest.raises(KeyError, match="preview window closed"):
+        tessa.pack_on_surface(*sphere(16), [hexagon()], iterations=4, preview=closed)
+
+
 def test_errors_are_input_errors():
     with pytest.raises(tessa.InputError, match="no objects"):
         tessa.pack_in_container(*CUBE, [])

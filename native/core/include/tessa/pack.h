@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "tessa/mesh.h"
@@ -39,6 +40,10 @@ struct PackResult {
   double seconds = 0;
 };
 
+// Called on the packing's own thread with the current layout (instances, scale, coverage) after
+// each partition-and-fit iteration, for a live preview; may throw to stop the packing.
+using LayoutCallback = std::function<void(const PackResult& layout)>;
+
 struct SurfacePackingOptions {
   int count = 0;          // 0: as many tiles as fit at full size
   double gap = 0;         // space between tiles, in the surface's units
@@ -51,6 +56,7 @@ struct SurfacePackingOptions {
   bool align_to_curvature = false;
   unsigned seed = 1;
   int threads = 0;        // 0: all cores
+  LayoutCallback on_layout;  // empty: none
 };
 
 // Tiles are meshes whose footprint is their outline in their local XY plane (relief in Z is
@@ -67,6 +73,7 @@ struct ContainerPackingOptions {
   bool rotate = true;     // free 3D rotation; false keeps the objects' orientation
   unsigned seed = 1;
   int threads = 0;        // 0: all cores
+  LayoutCallback on_layout;  // empty: none
 };
 
 // Requires a closed container (no boundary or non-manifold edges) enclosing a positive volume, and

@@ -524,10 +524,14 @@ Layout pack_counted(const Container& container, const std::vector<ConvexShape>& 
     Layout start_best;
     const int first = packer.iterations();
     const int fits = start == 0 ? options.iterations / 2 : 1;
+    auto show = [&](const Layout& shown) {
+      if (options.on_layout) options.on_layout(packing_result(shown, shapes, container.volume));
+    };
     for (int it = 0; it < fits; ++it) {
       progress.report(double(it) / options.iterations);
       packer.iterate(layout, std::numeric_limits<double>::infinity());
       if (layout.scale > start_best.scale) start_best = layout;
+      show(layout);
     }
     if (container.convex && start_best.scale > 0) {
       layout = start_best;
@@ -536,6 +540,7 @@ Layout pack_counted(const Container& container, const std::vector<ConvexShape>& 
         progress.report(double(packer.iterations() - first) / options.iterations);
         const double before = layout.scale;
         if (!packer.compact(layout, step) || layout.scale < before * (1 + 1e-4)) step *= 0.5;
+        show(layout);
       }
       if (layout.scale > start_best.scale) start_best = layout;
     }

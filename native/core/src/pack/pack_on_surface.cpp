@@ -257,6 +257,14 @@ class SurfacePacker {
     if (insert(trial, tiles[worst].fitted * 1.01, max_scale, 1, tiles[worst].source) == 1) tiles = std::move(trial);
   }
 
+  PackResult result(const std::vector<Tile>& tiles, double unit) const {
+    PackResult result;
+    for (const Tile& t : tiles) result.instances.push_back(instance(t));
+    result.scale = unit;
+    result.coverage = covered_area(tiles) / area();
+    return result;
+  }
+
   PackInstance instance(const Tile& tile) const {
     const TileFootprint& footprint = footprints_[size_t(tile.source)];
     Eigen::Matrix3d frame;
@@ -522,6 +530,7 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
         if (!last_rounds && it % 3 == 2)
           packer.insert(placed, options.min_scale, options.max_scale, std::max(1, int(placed.size()) / 10));
       }
+      if (options.on_layout) options.on_layout(packer.result(placed, unit));
     }
     // A last partition and fit, so that every tile is checked against the final regions.
     packer.fit(placed, options.max_scale * unit);
@@ -539,10 +548,7 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
       throw InputError("no tile fits on the surface" +
                        std::string(options.gap > 0 ? " with a gap of " + std::to_string(options.gap) : ""));
     progress.report(1.0);
-    PackResult result;
-    for (const Tile& t : placed) result.instances.push_back(packer.instance(t));
-    result.scale = unit;
-    result.coverage = packer.covered_area(placed) / packer.area();
+    PackResult result = packer.result(placed, unit);
     result.iterations = iterations;
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
