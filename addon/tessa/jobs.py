@@ -45,6 +45,9 @@ What the runner guarantees:
   A script calling ``bpy.ops.tessa.*`` gets such an error as a RuntimeError with the message
   (bpy.ops turns ERROR reports into exceptions).
 - When the native module did not load, every operator reports why (native.problem) and cancels.
+- When the inputs carry a ``preview`` (a preview.InstancePreview that compute feeds with
+  intermediate layouts), invoke draws it in the viewports while the job runs and removes it when
+  the job ends, whatever the outcome.
 
 Operators live in operators/<name>.py and are listed in operators/__init__.py; their panels in
 panels/. Tests replace ``JobOperator.new_progress`` to cancel a job at a chosen point.
@@ -159,6 +162,9 @@ class JobOperator:
         window_manager.modal_handler_add(self)
         window_manager.progress_begin(0.0, 1.0)
         self._show_status(context)
+        self._preview = getattr(job.inputs, "preview", None)
+        if self._preview is not None:
+            self._preview.start()
         job.start()
         return {"RUNNING_MODAL"}
 
@@ -172,6 +178,8 @@ class JobOperator:
         if event.type == "TIMER":
             context.window_manager.progress_update(job.progress.fraction)
             self._show_status(context)
+            if self._preview is not None and self._preview.take_change():
+                _redraw_viewports(context)
         if event.type in _NAVIGATION_EVENTS or event.type.startswith("NDOF_"):
             return {"PASS_THROUGH"}
         return {"RUNNING_MODAL"}
@@ -228,3 +236,13 @@ class JobOperator:
         window_manager.event_timer_remove(self._timer)
         window_manager.progress_end()
         context.workspace.status_text_set(None)
+        if self._preview is not None:
+            self._preview.stop()
+            _redraw_viewports(context)
+
+
+def _redraw_viewports(context):
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()

@@ -151,6 +151,22 @@ def test_pack_on_surface_aligns_tiles():
         bpy.ops.tessa.pack_on_surface(collection="Tiles", align="ATTRIBUTE", direction_attribute="Missing")
 
 
+def test_preview_places_the_edges_of_each_copy():
+    from tessa import preview
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float)
+    world = np.diag([2.0, 2.0, 2.0, 1.0])
+    shown = preview.InstancePreview([(V, np.array([[0, 1, 2]]))], world)
+    assert shown.latest() is None and not shown.take_change()
+    move = np.eye(4)
+    move[:3, 3] = (0, 0, 5)
+    shown.show({"sources": np.array([0, 0], np.int32), "matrices": np.array([np.eye(4), move])})
+    assert shown.take_change() and not shown.take_change()
+    points = shown.positions(shown.latest())
+    assert points.shape == (12, 3)  # 2 copies × 3 edges × 2 endpoints
+    assert {tuple(p) for p in points[:6]} == {(0, 0, 0), (2, 0, 0), (0, 2, 0)}
+    assert {tuple(p) for p in points[6:]} == {(0, 0, 10), (2, 0, 10), (0, 2, 10)}
+
+
 def test_operators_are_registered_with_a_panel():
     assert "UNDO" in bpy.types.TESSA_OT_pack_on_surface.bl_options
     assert "REGISTER" in bpy.types.TESSA_OT_pack_in_volume.bl_options

@@ -5,7 +5,8 @@ Both read the active object's evaluated mesh and each object's evaluated mesh in
 space: a tile's footprint is its outline in its local XY plane, and an object is packed as its
 convex hull. _tessa returns one object-to-base matrix per instance; the duplicates get
 ``base.matrix_world @ matrix``, so they follow the base's transform. Nothing is created before the
-packing has succeeded, so an error or Esc leaves the scene as it was.
+packing has succeeded, so an error or Esc leaves the scene as it was; while it runs in the window,
+the current layout is drawn over the viewports (preview.py).
 """
 
 import dataclasses
@@ -14,7 +15,7 @@ import bpy
 import mathutils
 import numpy as np
 
-from .. import jobs, meshio, native
+from .. import jobs, meshio, native, preview
 
 
 @dataclasses.dataclass
@@ -25,6 +26,7 @@ class PackInputs:
     sources: list          # their (V, F)
     options: dict          # keyword arguments for _tessa
     collection_name: str
+    preview: preview.InstancePreview  # the layouts as the packing goes, drawn while it runs
 
 
 def _collection_meshes(context, collection_name, base):
@@ -67,7 +69,8 @@ class _PackOperator(jobs.JobOperator):
         base = context.active_object
         mesh = meshio.read_triangles(base, context.evaluated_depsgraph_get())
         names, sources = _collection_meshes(context, self.collection, base)
-        return PackInputs(base.name, (mesh.V, mesh.F), names, sources, self.native_options(), self.collection)
+        return PackInputs(base.name, (mesh.V, mesh.F), names, sources, self.native_options(), self.collection,
+                          preview.InstancePreview(sources, base.matrix_world))
 
     def apply(self, context, inputs, result):
         base = bpy.data.objects.get(inputs.base_name)
@@ -139,7 +142,8 @@ their local XY planes), without overlap"""
 
     @staticmethod
     def compute(inputs, progress):
-        return native.module().pack_on_surface(*inputs.base, inputs.sources, progress=progress, **inputs.options)
+        return native.module().pack_on_surface(*inputs.base, inputs.sources, preview=inputs.preview.show,
+                                               progress=progress, **inputs.options)
 
 
 class TESSA_OT_pack_in_volume(_PackOperator, bpy.types.Operator):
@@ -162,4 +166,5 @@ class TESSA_OT_pack_in_volume(_PackOperator, bpy.types.Operator):
 
     @staticmethod
     def compute(inputs, progress):
-        return native.module().pack_in_container(*inputs.base, inputs.sources, progress=progress, **inputs.options)
+        return native.module().pack_in_container(*inputs.base, inputs.sources, preview=inputs.preview.show,
+                                                 progress=progress, **inputs.options)
