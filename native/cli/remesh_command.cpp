@@ -1,3 +1,5 @@
+#include <cstdio>
+
 #include "cli.h"
 #include "tessa/io.h"
 #include "tessa/remesh.h"
@@ -56,6 +58,11 @@ void add_remesh_command(CLI::App& app, Context& context) {
         result = remesh_isotropic(input, args->options, context.progress);
       }
     }
+    if (result.refinements > 0)
+      std::fprintf(stderr, "tessa remesh: %lld vertices (%d doubling%s of the count) to keep the input's topology\n",
+                   (long long)result.mesh.V.rows(), result.refinements, result.refinements > 1 ? "s" : "");
+    if (!result.topology_kept)
+      std::fprintf(stderr, "tessa remesh: the result's topology differs from the input's; ask for more vertices\n");
     const QuadDominantFaces& polygons = result.polygons;
     if (args->quads)
       write_polygon_mesh(args->output, result.mesh.V, polygons.corner_vertices, polygons.polygon_sizes);

@@ -54,6 +54,8 @@ py::tuple remesh_with_report(const Mesh& input, const std::function<RemeshResult
   summary["seconds"] = seconds;
   summary["feature_vertices"] = result.feature_vertices;
   summary["rvd_evaluations"] = result.rvd_evaluations;
+  summary["refinements"] = result.refinements;
+  summary["topology_kept"] = result.topology_kept;
   if (!polygons) return py::make_tuple(to_numpy(result.mesh.V), to_numpy(result.mesh.F), summary);
   const QuadDominantFaces& faces = result.polygons;
   summary["quads"] = faces.quads;
@@ -142,7 +144,8 @@ preserve_boundary: keep the boundary loops exactly. project: put vertices on the
 smoothing: iterations of constrained centroidal Delaunay smoothing after extraction.
 weights: per-vertex density (edge length scales with weight^-1/4). seed: random seed. threads: 0 all.
 report: the quality report of the result against the input (keys of quality_report) plus
-"seconds" per phase, "feature_vertices" and "rvd_evaluations".)doc");
+"seconds" per phase, "feature_vertices", "rvd_evaluations", "refinements" (times the vertex count
+was doubled because fewer vertices broke the input's topology) and "topology_kept".)doc");
 
   m.def("remesh_anisotropic", &remesh_anisotropic_binding, py::arg("V"), py::arg("F"), py::kw_only(),
         py::arg("vertices") = 0, py::arg("edge_length") = 0.0, py::arg("anisotropy") = 0.04,

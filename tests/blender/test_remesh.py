@@ -122,6 +122,14 @@ def test_icosphere_to_a_vertex_count():
     assert phases[0] == "read input" and phases[-1] == "write mesh" and "cvt" in phases and "attributes" in phases
 
 
+def test_too_few_vertices_for_the_torus_are_raised():
+    bt.open_sample("primitives.blend")
+    result = remeshed("Torus", vertices=10)
+    stored = properties.report_of(result, "tessa_remesh")
+    assert stored["genus"] == 1 and stored["components"] == 1
+    assert stored["vertices"] > 10
+
+
 def test_spot_with_its_uv_map_into_a_new_object():
     bt.open_sample("spot.blend")
     spot = bpy.data.objects["Spot"]

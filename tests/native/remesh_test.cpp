@@ -50,6 +50,22 @@ TEST(Remesh, TorusKeepsGenusOne) {
   EXPECT_GE(q.q_mean, 0.9);
 }
 
+TEST(Remesh, TooFewVerticesForATorusAreRaisedUntilItKeepsItsHandle) {
+  const Mesh torus = test::torus(48, 24);
+  const RemeshResult enough = remesh(torus, 300);
+  EXPECT_EQ(enough.refinements, 0);
+  for (const long long vertices : {8, 12, 20}) {
+    const RemeshResult result = remesh(torus, vertices);
+    const QualityReport q = test::quality_of(result.mesh);
+    ASSERT_TRUE(q.genus.has_value()) << vertices;
+    EXPECT_EQ(*q.genus, 1) << vertices;
+    EXPECT_EQ(q.components, 1) << vertices;
+    EXPECT_GE(result.refinements, 1) << vertices;
+    EXPECT_TRUE(result.topology_kept) << vertices;
+    EXPECT_LE(q.vertices, vertices << result.refinements << 1) << vertices;
+  }
+}
+
 TEST(Remesh, SquareKeepsItsBoundaryAndCorners) {
   const Mesh square = test::unit_square_grid(40);
   const RemeshResult result = remesh(square, 600);

@@ -29,6 +29,15 @@ def test_torus_keeps_genus_and_reports_against_the_input():
     assert tessa.quality_report(V2, F2)["genus"] == 1
 
 
+def test_too_few_vertices_are_raised_to_keep_the_topology():
+    V, F = torus(40, 16)
+    _, _, enough = tessa.remesh_isotropic(V, F, vertices=400)
+    assert enough["refinements"] == 0 and enough["topology_kept"]
+    _, _, report = tessa.remesh_isotropic(V, F, vertices=10)
+    assert report["genus"] == 1 and report["components"] == 1
+    assert report["refinements"] >= 1 and report["topology_kept"]
+
+
 def test_edge_length_sets_the_resolution():
     V, F = square(30)
     _, _, coarse = tessa.remesh_isotropic(V, F, edge_length=0.1)

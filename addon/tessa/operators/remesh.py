@@ -341,6 +341,11 @@ class RemeshOperator(jobs.JobOperator):
                         sum(s for _, s in seconds), ", ".join("%s %.2f" % phase for phase in seconds)))
         if inputs.has_shape_keys:
             self.report({"WARNING"}, "The shape keys of '%s' were not carried over" % obj.name)
+        if not report.get("topology_kept", True):
+            self.report({"WARNING"}, "The result's topology differs from '%s': ask for more vertices" % obj.name)
+        elif report.get("refinements", 0):
+            self.report({"WARNING"}, "%s vertices were needed to keep the topology of '%s'"
+                        % (format(report["vertices"], ","), obj.name))
 
     def _fill_mesh(self, context, obj, mesh, inputs, result):
         """Writes the carried-over data into the new mesh (not yet used by any object)."""

@@ -44,6 +44,10 @@ struct RemeshResult {
   long long feature_vertices = 0;     // vertices on boundaries and creases
   int lloyd_iterations = 0, lbfgs_iterations = 0, rvd_evaluations = 0;
   std::vector<std::pair<std::string, double>> seconds;  // wall time per phase
+  // Times the vertex count was doubled because the result had not the input's topology (too few
+  // vertices for a thin part or a handle), and whether it has it in the end.
+  int refinements = 0;
+  bool topology_kept = true;
   // Quad-dominant output only: the faces of `mesh` paired into quads, over the same vertices.
   QuadDominantFaces polygons;
 };

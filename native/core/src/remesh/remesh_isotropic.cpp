@@ -13,9 +13,7 @@ namespace {
 // Triangles with a smaller angle are worked on after smoothing.
 constexpr double kTargetMinAngle = 30.0;
 
-}  // namespace
-
-RemeshResult remesh_isotropic(const Mesh& input, const IsotropicOptions& options, Progress& progress) {
+RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& options, Progress& progress) {
   using namespace remesh_stages;
   return with_threads(options.threads, [&] {
     RemeshResult result;
@@ -59,6 +57,13 @@ RemeshResult remesh_isotropic(const Mesh& input, const IsotropicOptions& options
     progress.report(1.0);
     return result;
   });
+}
+
+}  // namespace
+
+RemeshResult remesh_isotropic(const Mesh& input, const IsotropicOptions& options, Progress& progress) {
+  return remesh_stages::keeping_topology(
+      input, options, [&](const IsotropicOptions& attempt) { return remesh_isotropic_once(input, attempt, progress); });
 }
 
 }  // namespace tessa

@@ -468,8 +468,17 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
   return extracted;
 }
 
+bool same_topology(const Topology& input, const Mesh& remeshed) {
+  const Topology out = mesh_topology(remeshed.F, remeshed.V.rows());
+  return out.components == input.components && out.boundary_loops == input.boundary_loops &&
+         out.genus == input.genus && out.nonmanifold_edges == 0;
+}
+
+TooFewVertices::TooFewVertices(long long count)
+    : InputError(std::to_string(count) + " vertices are too few to mesh this surface; ask for more"), seeds(count) {}
+
 void require_faces(const Eigen::MatrixXi& F, Eigen::Index seeds) {
-  if (F.rows() == 0) throw InputError(std::to_string(seeds) + " vertices are too few to mesh this surface; ask for more");
+  if (F.rows() == 0) throw TooFewVertices(seeds);
 }
 
 template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&, const Sizing&,
