@@ -128,10 +128,14 @@ TEST(Remesh, CleansDuplicateVerticesAndDegenerateFaces) {
       if (sphere.F(f, k) == 0 && f % 2 == 0) sphere.F(f, k) = int(sphere.V.rows() - 1);
   sphere.F.conservativeResize(sphere.F.rows() + 1, 3);
   sphere.F.row(sphere.F.rows() - 1) << 1, 1, 2;
-  const QualityReport q = test::quality_of(remesh(sphere, 300).mesh);
+  const RemeshResult result = remesh(sphere, 300);
+  const QualityReport q = test::quality_of(result.mesh);
   EXPECT_EQ(q.nonmanifold_edges, 0);
   ASSERT_TRUE(q.genus.has_value());
   EXPECT_EQ(*q.genus, 0);
+  // Compared with the cleaned input (closed), not the raw one (holed at the duplicate).
+  EXPECT_TRUE(result.topology_kept);
+  EXPECT_EQ(result.refinements, 0);
 }
 
 TEST(Remesh, RejectsWhatItCannotDo) {

@@ -53,6 +53,7 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
       improve_small_angles(out.V, out.F, fixed_vertex, locked, project_vertex, kTargetMinAngle, 5);
     }
     result.mesh = surface.to_input_frame(clean_mesh(out).mesh);
+    result.topology_kept = same_topology(surface.topology, result.mesh);
     timer.end("smoothing");
     progress.report(1.0);
     return result;

@@ -77,7 +77,7 @@ struct Embedding {
   std::vector<int> vertex;  // per point, its vertex of the cleaned mesh
 };
 
-// Whether a remeshed surface has the input's components, boundary loops and genus.
+// Whether a remeshed surface has the cleaned input's components, boundary loops and genus.
 bool same_topology(const Topology& input, const Mesh& remeshed);
 
 // What require_faces throws: the seeds' restricted Delaunay triangulation has no face at all.
@@ -89,8 +89,9 @@ struct TooFewVertices : InputError {
 // Seeds too sparse for a thin part or a handle break the surface apart or close the handle: the
 // restricted Delaunay triangulation has the input's topology only when the cells are dense enough
 // (the closed ball property, Edelsbrunner & Shah, "Triangulating topological spaces", 1997). Runs
-// remesh(options) and, while the result's topology differs from the input's or there is no result
-// for too few vertices, again with twice the vertices: at most kMaxRefinements times, and no
+// remesh(options) and, while the result's topology differs from the input's (remesh sets
+// topology_kept, comparing with the cleaned input) or there is no result for too few vertices,
+// again with twice the vertices: at most kMaxRefinements times, and no
 // further than twice the input's vertex count, where more seeds no longer resolve anything the
 // input has. Counts the doublings in the result.
 constexpr int kMaxRefinements = 3;
@@ -102,7 +103,6 @@ RemeshResult keeping_topology(const Mesh& input, Options options, Remesh&& remes
     try {
       RemeshResult result = remesh(options);
       result.refinements = refinement;
-      result.topology_kept = same_topology(mesh_topology(input.F, input.V.rows()), result.mesh);
       vertices = std::max<long long>(vertices, result.mesh.V.rows());
       if (result.topology_kept || last || 2 * vertices > 2 * input.V.rows()) return result;
     } catch (const TooFewVertices& e) {
