@@ -294,6 +294,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
   std::vector<std::vector<int>> chain_seeds;  // per chain, its seeds in order
   std::map<int, int> seed_of_corner;
   FeatureSeeds out;
+  out.points.resize(0, 3);
   auto corner_seed = [&](int v) {
     const auto it = seed_of_corner.find(v);
     if (it != seed_of_corner.end()) return it->second;

@@ -316,7 +316,7 @@ Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed)
   seeds.fixed_count = sizing.features.points.rows();
   const Eigen::Index target = Eigen::Index(sizing.target);
   seeds.points.resize(target, 3);
-  if (seeds.fixed_count > 0) seeds.points.topRows(seeds.fixed_count) = sizing.features.points;  // else 0×0
+  seeds.points.topRows(seeds.fixed_count) = sizing.features.points;
   std::vector<int> sampled_facets;
   seeds.points.bottomRows(target - seeds.fixed_count) =
       sample_surface(mesh, sizing.facet_area, face_weight, target - seeds.fixed_count, seed, sampled_facets);
