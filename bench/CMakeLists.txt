@@ -11,3 +11,7 @@ target_link_libraries(bench_pack PRIVATE tessa_core)
 # Isotropic remeshing: Tessa against CGAL at the same vertex counts; bench/remesh.sh adds Blender's voxel remesher.
 add_executable(bench_remesh bench_remesh.cpp)
 target_link_libraries(bench_remesh PRIVATE tessa_core CGAL::CGAL TBB::tbb)
+
+# The restricted Voronoi diagram alone: time per RVD and cell moments with 1 and all threads (RESULTS.md).
+add_executable(bench_rvd bench_rvd.cpp)
+target_link_libraries(bench_rvd PRIVATE tessa_core TBB::tbb)
