@@ -17,37 +17,36 @@ class ScaledEnergy {
  public:
   using Points = typename RestrictedVoronoiDiagram<D>::Points;
 
-  ScaledEnergy(RestrictedVoronoiDiagram<D>& rvd, Points& seeds, const std::vector<int>& free, const Eigen::VectorXd& scale,
-               Progress& progress, int& evaluations)
-      : rvd_(rvd), seeds_(seeds), free_(free), scale_(scale), progress_(progress), evaluations_(evaluations) {}
+  ScaledEnergy(RestrictedVoronoiDiagram<D>& rvd, const SeedEnergy<D>& energy, Points& seeds, const std::vector<int>& free,
+               const Eigen::VectorXd& scale, Progress& progress, int& evaluations)
+      : rvd_(rvd), energy_(energy), seeds_(seeds), free_(free), scale_(scale), progress_(progress), evaluations_(evaluations) {}
 
   double operator()(const Eigen::VectorXd& z, Eigen::VectorXd& gradient) {
     for (size_t k = 0; k < free_.size(); ++k) seeds_.row(free_[k]) = z.template segment<D>(D * k).transpose() * scale_[k];
     rvd_.set_seeds(seeds_);
-    const CellMoments<D> m = cell_moments(rvd_, progress_);
+    const double value = energy_(rvd_, seed_gradient_, progress_);
     ++evaluations_;
     gradient.resize(z.size());
-    for (size_t k = 0; k < free_.size(); ++k) {
-      const int i = free_[k];
-      gradient.template segment<D>(D * k) =
-          2.0 * (m.mass[i] * seeds_.row(i) - m.moment.row(i)).transpose() * scale_[k];
-    }
-    if (m.energy < best_energy_) {
-      best_energy_ = m.energy;
+    for (size_t k = 0; k < free_.size(); ++k)
+      gradient.template segment<D>(D * k) = seed_gradient_.row(free_[k]).transpose() * scale_[k];
+    if (value < best_energy_) {
+      best_energy_ = value;
       best_ = seeds_;
     }
-    return m.energy;
+    return value;
   }
   double best_energy() const { return best_energy_; }
   const Points& best() const { return best_; }
 
  private:
   RestrictedVoronoiDiagram<D>& rvd_;
+  const SeedEnergy<D>& energy_;
   Points& seeds_;
   const std::vector<int>& free_;
   const Eigen::VectorXd& scale_;
   Progress& progress_;
   int& evaluations_;
+  Points seed_gradient_;
   double best_energy_ = std::numeric_limits<double>::infinity();
   Points best_;
 };
@@ -55,11 +54,19 @@ class ScaledEnergy {
 }  // namespace
 
 template <int D>
-CvtResult<D> centroidal_voronoi_tessellation(RestrictedVoronoiDiagram<D>& rvd,
-                                             typename RestrictedVoronoiDiagram<D>::Points seeds,
-                                             const std::vector<char>& fixed, const CvtOptions& options,
-                                             const std::function<void(typename RestrictedVoronoiDiagram<D>::Points&)>& project,
-                                             Progress& progress) {
+double cvt_energy(const RestrictedVoronoiDiagram<D>& rvd, typename RestrictedVoronoiDiagram<D>::Points& gradient,
+                  Progress& progress) {
+  const CellMoments<D> m = cell_moments(rvd, progress);
+  gradient.resize(rvd.seeds().rows(), D);
+  for (Eigen::Index i = 0; i < gradient.rows(); ++i) gradient.row(i) = 2.0 * (m.mass[i] * rvd.seeds().row(i) - m.moment.row(i));
+  return m.energy;
+}
+
+template <int D>
+CvtResult<D> minimise_seed_energy(RestrictedVoronoiDiagram<D>& rvd, typename RestrictedVoronoiDiagram<D>::Points seeds,
+                                  const std::vector<char>& fixed, const CvtOptions& options, const SeedEnergy<D>& seed_energy,
+                                  const std::function<void(typename RestrictedVoronoiDiagram<D>::Points&)>& project,
+                                  Progress& progress) {
   using Points = typename RestrictedVoronoiDiagram<D>::Points;
   CvtResult<D> result;
   std::vector<int> free;
@@ -109,7 +116,7 @@ CvtResult<D> centroidal_voronoi_tessellation(RestrictedVoronoiDiagram<D>& rvd,
     param.min_step = 1e-12;
     LBFGSpp::LBFGSSolver<double> solver(param);
     int evaluations = 0;
-    ScaledEnergy<D> energy(rvd, seeds, free, scale, progress, evaluations);
+    ScaledEnergy<D> energy(rvd, seed_energy, seeds, free, scale, progress, evaluations);
     // Progress by evaluations: about one per iteration.
     Progress::Phase phase = progress.phase(options.lloyd_iterations / total, 1.0);
     ScaledEnergy<D>* energy_ptr = &energy;
@@ -138,20 +145,21 @@ CvtResult<D> centroidal_voronoi_tessellation(RestrictedVoronoiDiagram<D>& rvd,
     result.energy = energy.best_energy();
   } else {
     rvd.set_seeds(seeds);
-    result.energy = cell_moments(rvd, progress).energy;
+    Points gradient;
+    result.energy = seed_energy(rvd, gradient, progress);
     ++result.evaluations;
   }
   result.seeds = std::move(seeds);
   return result;
 }
 
-template CvtResult<3> centroidal_voronoi_tessellation(RestrictedVoronoiDiagram<3>&, RestrictedVoronoiDiagram<3>::Points,
-                                                      const std::vector<char>&, const CvtOptions&,
-                                                      const std::function<void(RestrictedVoronoiDiagram<3>::Points&)>&,
-                                                      Progress&);
-template CvtResult<6> centroidal_voronoi_tessellation(RestrictedVoronoiDiagram<6>&, RestrictedVoronoiDiagram<6>::Points,
-                                                      const std::vector<char>&, const CvtOptions&,
-                                                      const std::function<void(RestrictedVoronoiDiagram<6>::Points&)>&,
-                                                      Progress&);
+template double cvt_energy(const RestrictedVoronoiDiagram<3>&, RestrictedVoronoiDiagram<3>::Points&, Progress&);
+template double cvt_energy(const RestrictedVoronoiDiagram<6>&, RestrictedVoronoiDiagram<6>::Points&, Progress&);
+template CvtResult<3> minimise_seed_energy(RestrictedVoronoiDiagram<3>&, RestrictedVoronoiDiagram<3>::Points,
+    const std::vector<char>&, const CvtOptions&, const SeedEnergy<3>&,
+    const std::function<void(RestrictedVoronoiDiagram<3>::Points&)>&, Progress&);
+template CvtResult<6> minimise_seed_energy(RestrictedVoronoiDiagram<6>&, RestrictedVoronoiDiagram<6>::Points,
+    const std::vector<char>&, const CvtOptions&, const SeedEnergy<6>&,
+    const std::function<void(RestrictedVoronoiDiagram<6>::Points&)>&, Progress&);
 
 }  // namespace tessa
