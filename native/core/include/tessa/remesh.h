@@ -59,6 +59,11 @@ struct AnisotropicOptions : RemeshOptions {
   // Edge flips after extraction that bring the mesh closer to the surface (fitting_flips.h); not
   // with quads, whose pairing needs the dual's own triangles.
   bool fitting_flips = true;
+  // 0: the normal embedding above. An even p from 2 to 8: Lp-CVT in 3D instead (Lévy & Liu 2010),
+  // with the metric of each facet from a smooth cross field of the principal directions, scaled
+  // along them as the normal embedding of strength `anisotropy` would; for larger p the cells tend
+  // to squares aligned with the field. Typical for quad-dominant output: 6.
+  int lp = 0;
   // Quad-dominant output: triangles paired into quads aligned with the principal directions.
   bool quads = false;
   QuadDominantOptions quad_options;

@@ -2,15 +2,19 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <complex>
+#include <functional>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "remesh_stages.h"
 #include "tessa/ccdm.h"
+#include "tessa/cross_field.h"
 #include "tessa/curvature.h"
 #include "tessa/errors.h"
 #include "tessa/fitting_flips.h"
+#include "tessa/lp_cvt.h"
 #include "tessa/mesh_cleaning.h"
 #include "tessa/parallel.h"
 #include "tessa/remesh.h"
@@ -23,18 +27,60 @@ constexpr double kFlatAngle = 5.0;
 // Fewer faces than a tetrahedron's make no piece of surface.
 constexpr int kSmallestPiece = 4;
 
-// The principal direction of larger curvature at each point of P (on the surface), from the input
-// vertex nearest to its closest point, with length the field's anisotropy (its confidence).
-Eigen::MatrixXd cross_field(const remesh_stages::Surface& surface, const CurvatureField& field, const Eigen::MatrixXd& P) {
+// At each point of P (on the surface), the direction of the cross field (n×3, its length the
+// confidence) at the input vertex nearest to its closest point.
+Eigen::MatrixXd cross_field(const remesh_stages::Surface& surface, const Eigen::MatrixXd& vertex_directions,
+                            const Eigen::MatrixXd& P) {
   Eigen::MatrixXd directions(P.rows(), 3);
   tbb::parallel_for(Eigen::Index(0), P.rows(), [&](Eigen::Index i) {
     const ClosestPoint::Hit hit = surface.projection(P.row(i).transpose(), -1);
     Eigen::Index corner;
     hit.barycentric.maxCoeff(&corner);
-    const int v = surface.mesh.F(hit.facet, corner);
-    directions.row(i) = field.anisotropy[v] * field.direction1.row(v);
+    directions.row(i) = vertex_directions.row(surface.mesh.F(hit.facet, corner));
   });
   return directions;
+}
+
+// Per facet, Lp-CVT's metric: rows the cross field's two directions in the facet's plane (its corners'
+// averaged up to quarter turns) and the facet's normal. Each direction t is stretched by
+// √(1 + s²κ(t)²), κ(t) the normal curvature along it, as the normal embedding of strength s stretches
+// lengths along t; the whole by ρ^((p+2)/(4p)), under which cells of F_p shrink as ρ^(−1/4), as a
+// CVT's under the density ρ.
+FacetMetrics lp_metrics(const Mesh& mesh, const CurvatureField& field, const Eigen::MatrixXd& cross,
+                        const Eigen::VectorXd& density, double strength, int p) {
+  FacetMetrics metrics(size_t(mesh.F.rows()), Eigen::Matrix3d::Identity());
+  tbb::parallel_for(Eigen::Index(0), mesh.F.rows(), [&](Eigen::Index f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d area_normal = (b - a).cross(c - a);
+    if (!(area_normal.norm() > 0) || !((b - a).norm() > 0)) return;
+    const Eigen::Vector3d n = area_normal.normalized(), b1 = (b - a).normalized(), b2 = n.cross(b1);
+    std::complex<double> sum = 0;
+    double first = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d d = cross.row(mesh.F(f, k)).transpose();
+      const double angle = std::atan2(d.dot(b2), d.dot(b1));
+      if (k == 0) first = angle;
+      sum += std::polar(1.0, 4 * angle);
+    }
+    const double theta = std::abs(sum) > 1e-9 ? std::arg(sum) / 4 : first;
+    const Eigen::Vector3d t1 = std::cos(theta) * b1 + std::sin(theta) * b2, t2 = n.cross(t1);
+    auto stretch = [&](const Eigen::Vector3d& t) {
+      double kappa = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k);
+        const double c1 = t.dot(field.direction1.row(v).transpose()), c2 = t.dot(field.direction2.row(v).transpose());
+        kappa += (field.k1[v] * c1 * c1 + field.k2[v] * c2 * c2) / 3;
+      }
+      return std::sqrt(1 + strength * strength * kappa * kappa);
+    };
+    const double rho = (density[mesh.F(f, 0)] + density[mesh.F(f, 1)] + density[mesh.F(f, 2)]) / 3;
+    const double scale = std::pow(rho, double(p + 2) / (4.0 * p));
+    Eigen::Matrix3d& M = metrics[size_t(f)];
+    M.row(0) = scale * stretch(t1) * t1.transpose();
+    M.row(1) = scale * stretch(t2) * t2.transpose();
+    M.row(2) = scale * n.transpose();
+  });
+  return metrics;
 }
 
 // The surface lifted to (x, s·n(x)), with one point per side where a crease splits a vertex's
@@ -130,6 +176,32 @@ remesh_stages::Embedding normal_embedding(const remesh_stages::Surface& surface,
   return embedding;
 }
 
+// The seeds optimised in the embedding (on `energy_of`'s energy for the sizing; empty: the CVT's)
+// and the restricted Delaunay mesh of them, without the small pieces the dual may leave.
+template <int D>
+remesh_stages::Extracted optimised_dual(const remesh_stages::Surface& surface, const remesh_stages::Embedding& embedding,
+                                        const AnisotropicOptions& options,
+                                        const std::function<SeedEnergy<D>(const remesh_stages::Sizing&)>& energy_of,
+                                        remesh_stages::Seeds& seeds, RemeshResult& result,
+                                        remesh_stages::PhaseTimer& timer, Progress& progress) {
+  using namespace remesh_stages;
+  const Sizing sizing = plan_sizing(surface, embedding, options);
+  result.feature_vertices = sizing.features.points.rows();
+  timer.end("setup");
+  seeds = initial_seeds(surface, sizing, options.seed);
+  RestrictedVoronoiDiagram<D> rvd(typename RestrictedVoronoiDiagram<D>::Points(embedding.points), embedding.F,
+                                  embedded_density(embedding, sizing.density));
+  timer.end("sampling");
+  optimise_seeds<D>(rvd, surface, embedding, sizing, options, seeds, result, progress,
+                    energy_of ? energy_of(sizing) : SeedEnergy<D>());
+  timer.end("cvt");
+  Extracted extracted = extract_mesh<D>(rvd, surface, sizing, seeds, options, progress);
+  extracted.mesh.F = without_small_pieces(extracted.mesh.F, extracted.mesh.V.rows(), kSmallestPiece);
+  require_faces(extracted.mesh.F, seeds.points.rows());
+  timer.end("extraction");
+  return extracted;
+}
+
 }  // namespace
 
 RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& options, Progress& progress) {
@@ -138,6 +210,7 @@ RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& opt
   if (!(options.anisotropy >= 0 && options.anisotropy <= 1)) throw InputError("anisotropy must be between 0 and 1");
   if (!(options.curvature_radius >= 0) || !std::isfinite(options.curvature_radius))
     throw InputError("curvature_radius must be >= 0");
+  if (options.lp != 0) require_lp_exponent(options.lp);
   return with_threads(options.threads, [&] {
     RemeshResult result;
     PhaseTimer timer(result.seconds);
@@ -156,24 +229,29 @@ RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& opt
                        : options.vertices > 0     ? std::sqrt(2.0 * area / (std::sqrt(3.0) * double(options.vertices)))
                                                   : options.edge_length / surface.scale;
     const CurvatureField field = curvature_field(mesh.V, mesh.F, curvature);
-    // The unit frame's diagonal is 1: the strength is the lift's scale.
-    const Embedding embedding =
-        normal_embedding(surface, field, surface_features(surface, options, curvature.radius), options.anisotropy);
-    timer.end("curvature");
-
-    const Sizing sizing = plan_sizing(surface, embedding, options);
-    result.feature_vertices = sizing.features.points.rows();
-    timer.end("setup");
-    Seeds seeds = initial_seeds(surface, sizing, options.seed);
-    RestrictedVoronoiDiagram<6> rvd(RestrictedVoronoiDiagram<6>::Points(embedding.points), embedding.F,
-                                    embedded_density(embedding, sizing.density));
-    timer.end("sampling");
-    optimise_seeds<6>(rvd, surface, embedding, sizing, options, seeds, result, progress);
-    timer.end("cvt");
-    Extracted extracted = extract_mesh<6>(rvd, surface, sizing, seeds, options, progress);
-    extracted.mesh.F = without_small_pieces(extracted.mesh.F, extracted.mesh.V.rows(), kSmallestPiece);
-    require_faces(extracted.mesh.F, seeds.points.rows());
-    timer.end("extraction");
+    Seeds seeds;
+    Extracted extracted;
+    Eigen::MatrixXd directions;  // per vertex, the field the quads follow, its length the confidence
+    if (options.lp) {
+      directions = smooth_cross_field(mesh.V, mesh.F, field);
+      timer.end("curvature");
+      const auto energy_of = [&](const Sizing& sizing) -> SeedEnergy<3> {
+        return [metrics = lp_metrics(mesh, field, directions, sizing.density, options.anisotropy, options.lp),
+                p = options.lp](const RestrictedVoronoiDiagram<3>& rvd, Points3& gradient, Progress& pr) {
+          LpEnergy e = lp_energy(rvd, metrics, p, pr);
+          gradient = std::move(e.gradient);
+          return e.energy;
+        };
+      };
+      extracted = optimised_dual<3>(surface, positions(surface), options, energy_of, seeds, result, timer, progress);
+    } else {
+      directions = field.direction1.array().colwise() * field.anisotropy.array();
+      // The unit frame's diagonal is 1: the strength is the lift's scale.
+      const Embedding embedding =
+          normal_embedding(surface, field, surface_features(surface, options, curvature.radius), options.anisotropy);
+      timer.end("curvature");
+      extracted = optimised_dual<6>(surface, embedding, options, {}, seeds, result, timer, progress);
+    }
     // The isotropic remesher's smoothing would undo the anisotropy; flips that follow the surface
     // keep it and turn the edges along the flatter direction. Quads are paired from the dual's own
     // triangles, which the flips would make less square.
@@ -194,7 +272,7 @@ RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& opt
                          vertex_projection(surface, extracted), kFlatAngle, 3);
     Mesh out = clean_mesh(extracted.mesh).mesh;
     if (options.quads) {
-      result.polygons = pair_triangles(out.V, out.F, cross_field(surface, field, out.V), options.quad_options);
+      result.polygons = pair_triangles(out.V, out.F, cross_field(surface, directions, out.V), options.quad_options);
       timer.end("quads");
     }
     result.mesh = surface.to_input_frame(std::move(out));

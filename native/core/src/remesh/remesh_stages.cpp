@@ -330,7 +330,7 @@ Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed)
 template <int D>
 void optimise_seeds(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Embedding& embedding,
                     const Sizing& sizing, const RemeshOptions& options, Seeds& seeds, RemeshResult& result,
-                    Progress& progress) {
+                    Progress& progress, const SeedEnergy<D>& energy) {
   using Points = typename RestrictedVoronoiDiagram<D>::Points;
   const Eigen::Index fixed_count = seeds.fixed_count, count = seeds.points.rows();
   auto project = [&](Points& P) {
@@ -350,7 +350,8 @@ void optimise_seeds(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, co
     Points lifted = lift_seeds<D>(surface, embedding, seeds);
     std::vector<char> fixed = seeds.fixed;
     fixed.resize(size_t(lifted.rows()), 1);
-    optimised = centroidal_voronoi_tessellation<D>(rvd, std::move(lifted), fixed, cvt, project, progress);
+    optimised = minimise_seed_energy<D>(rvd, std::move(lifted), fixed, cvt, energy ? energy : SeedEnergy<D>(cvt_energy<D>),
+                                        project, progress);
   }
   result.lloyd_iterations = optimised.lloyd_iterations;
   result.lbfgs_iterations = optimised.lbfgs_iterations;
@@ -473,9 +474,9 @@ void require_faces(const Eigen::MatrixXi& F, Eigen::Index seeds) {
 }
 
 template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&, const Sizing&,
-                                const RemeshOptions&, Seeds&, RemeshResult&, Progress&);
+                                const RemeshOptions&, Seeds&, RemeshResult&, Progress&, const SeedEnergy<3>&);
 template void optimise_seeds<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&, const Sizing&,
-                                const RemeshOptions&, Seeds&, RemeshResult&, Progress&);
+                                const RemeshOptions&, Seeds&, RemeshResult&, Progress&, const SeedEnergy<6>&);
 template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Surface&, const Sizing&, const Seeds&,
                                    const RemeshOptions&, Progress&);
 template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&, const Seeds&,

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "tessa/cvt.h"
 #include "tessa/features.h"
 #include "tessa/mesh.h"
 #include "tessa/mesh_cleaning.h"
@@ -111,13 +112,14 @@ struct Seeds {
 };
 Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed);
 
-// Lloyd and L-BFGS on the CVT energy in the embedding, the free seeds projected back onto the
-// surface after each step (and at the end, when `project`); then the free seeds that landed on a
-// feature curve are dropped and `rvd` holds the final seeds (and the further lifts after them).
+// Lloyd, then L-BFGS on `energy` (empty: the CVT energy) in the embedding, the free seeds projected
+// back onto the surface after each Lloyd step (and at the end, when `project`); then the free seeds
+// that landed on a feature curve are dropped and `rvd` holds the final seeds (and the further lifts
+// after them).
 template <int D>
 void optimise_seeds(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Embedding& embedding,
                     const Sizing& sizing, const RemeshOptions& options, Seeds& seeds, RemeshResult& result,
-                    Progress& progress);
+                    Progress& progress, const SeedEnergy<D>& energy = {});
 
 // The extracted mesh (unit frame) and what later stages need to know about its vertices.
 struct Extracted {
@@ -146,9 +148,11 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
                        const Seeds& seeds, const RemeshOptions& options, Progress& progress);
 
 extern template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&,
-                                       const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&);
+                                       const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&,
+                                       const SeedEnergy<3>&);
 extern template void optimise_seeds<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&,
-                                       const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&);
+                                       const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&,
+                                       const SeedEnergy<6>&);
 extern template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Surface&, const Sizing&,
                                           const Seeds&, const RemeshOptions&, Progress&);
 extern template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&,

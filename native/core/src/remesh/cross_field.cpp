@@ -1,0 +1,54 @@
+#include "tessa/cross_field.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+namespace tessa {
+
+Eigen::MatrixXd smooth_cross_field(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const CurvatureField& field,
+                                   const CrossFieldOptions& options) {
+  const Eigen::Index n = V.rows();
+  const auto count = static_cast<size_t>(n);
+  std::vector<std::vector<int>> neighbours(count);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      neighbours[size_t(a)].push_back(b);
+      neighbours[size_t(b)].push_back(a);
+    }
+  for (auto& list : neighbours) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  // Each vertex's frame: its field direction1 is angle 0, so its own direction is e^{4i·0} = 1.
+  auto direction = [&](Eigen::Index v, std::complex<double> c) {
+    const double theta = std::arg(c) / 4;
+    return Eigen::Vector3d(std::cos(theta) * field.direction1.row(v).transpose() +
+                           std::sin(theta) * field.direction2.row(v).transpose());
+  };
+  std::vector<std::complex<double>> cross(count, 0.0), next(count);
+  for (Eigen::Index v = 0; v < n; ++v) cross[size_t(v)] = field.anisotropy[v];
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    tbb::parallel_for(Eigen::Index(0), n, [&](Eigen::Index v) {
+      std::complex<double> sum = options.anchor * field.anisotropy[v];
+      const Eigen::Vector3d b1 = field.direction1.row(v).transpose(), b2 = field.direction2.row(v).transpose();
+      for (int u : neighbours[size_t(v)]) {
+        if (cross[size_t(u)] == 0.0) continue;
+        const Eigen::Vector3d d = direction(u, cross[size_t(u)]);
+        sum += std::polar(1.0, 4 * std::atan2(d.dot(b2), d.dot(b1)));
+      }
+      next[size_t(v)] = std::abs(sum) > 1e-12 ? sum / std::abs(sum) : 0.0;
+    });
+    cross.swap(next);
+  }
+  Eigen::MatrixXd directions(n, 3);
+  for (Eigen::Index v = 0; v < n; ++v)
+    directions.row(v) = direction(v, cross[size_t(v)] == 0.0 ? 1.0 : cross[size_t(v)]).transpose();
+  return directions;
+}
+
+}  // namespace tessa
