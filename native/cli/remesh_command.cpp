@@ -11,6 +11,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
     std::string input, output;
     IsotropicOptions options;
     double anisotropy = 0;
+    int lp = 0;
     bool quads = false;
   };
   auto args = std::make_shared<Arguments>();
@@ -33,6 +34,9 @@ void add_remesh_command(CLI::App& app, Context& context) {
       ->add_option("--anisotropy", args->anisotropy,
                    "Anisotropic remeshing in the 6D normal embedding with this strength (typically 0.02 to 0.1; 0: isotropic)")
       ->default_val(0.0)->check(CLI::Range(0.0, 1.0))->excludes(smoothing);
+  command->add_option("--lp", args->lp,
+                      "Lp-CVT with this even exponent (2 to 8; 6 for quads) instead of the 6D embedding (with --anisotropy)")
+      ->default_val(0)->needs(anisotropy);
   command->add_flag("--quads", args->quads, "Quad-dominant output: pairs of triangles merged into quads along the curvature (with --anisotropy)")
       ->needs(anisotropy);
   command->add_option("--seed", args->options.seed, "Random seed of the initial sampling")->default_val(1);
@@ -46,10 +50,11 @@ void add_remesh_command(CLI::App& app, Context& context) {
     RemeshResult result;
     {
       auto phase = context.progress.phase(0.0, 0.9);
-      if (args->anisotropy > 0 || args->quads) {
+      if (args->anisotropy > 0 || args->lp != 0 || args->quads) {
         AnisotropicOptions anisotropic;
         static_cast<RemeshOptions&>(anisotropic) = args->options;
         anisotropic.anisotropy = args->anisotropy;
+        anisotropic.lp = args->lp;
         anisotropic.quads = args->quads;
         result = remesh_anisotropic(input, anisotropic, context.progress);
       } else {

@@ -31,26 +31,31 @@ def test_thin_torus_is_closer_than_isotropic_at_the_same_count():
     assert not QUAD_KEYS & set(report)
 
 
-def test_quads_come_as_polygons_over_the_same_vertices():
+# Lp-CVT's cells, squares along the principal directions when not stretched, pair into more quads.
+@pytest.mark.parametrize("lp, anisotropy, min_quad_area_pct", [(0, 0.04, 60), (6, 0.0, 80)])
+def test_quads_come_as_polygons_over_the_same_vertices(lp, anisotropy, min_quad_area_pct):
     V, F = torus(96, 32)
-    V2, faces, report = tessa.remesh_anisotropic(V, F, vertices=1200, quads=True, quad_angle=40)
+    V2, faces, report = tessa.remesh_anisotropic(V, F, vertices=1200, anisotropy=anisotropy, lp=lp, quads=True,
+                                                 quad_angle=40)
     corners, sizes = faces
     assert corners.dtype == np.int32 and sizes.dtype == np.int32
     assert set(np.unique(sizes)) <= {3, 4} and sizes.sum() == len(corners)
     assert report["quads"] == (sizes == 4).sum() and report["quad_triangles"] == (sizes == 3).sum()
     # The report's counts are those of the triangles the quads are made of.
     assert report["faces"] == 2 * report["quads"] + report["quad_triangles"]
-    assert report["quad_area_pct"] > 60 and report["quad_max_angle_deviation_deg"] <= 40
+    assert report["quad_area_pct"] > min_quad_area_pct and report["quad_max_angle_deviation_deg"] <= 40
     edges, corner_edges = tessa.polygon_edges(corners, sizes, len(V2))
     assert (np.bincount(corner_edges) == 2).all()  # closed and manifold
     assert len(V2) - len(edges) + len(sizes) == 0  # a torus
 
 
-def test_flat_input_gives_no_nan():
+@pytest.mark.parametrize("lp, min_q_mean", [(0, 0.85), (6, 0.75)])
+def test_flat_input_gives_no_nan(lp, min_q_mean):
+    # No curvature anywhere: the field's frames are arbitrary, and Lp-CVT's cells still valid squares.
     V, F = square(30)
-    V2, F2, report = tessa.remesh_anisotropic(V, F, vertices=400, anisotropy=0.2)
+    V2, F2, report = tessa.remesh_anisotropic(V, F, vertices=400, anisotropy=0.2, lp=lp)
     assert np.isfinite(V2).all() and np.abs(V2[:, 2]).max() == 0
-    assert report["boundary_loops"] == 1 and report["q_mean"] > 0.85
+    assert report["boundary_loops"] == 1 and report["q_mean"] > min_q_mean
 
 
 @pytest.mark.parametrize("options, fragment", [
@@ -58,6 +63,9 @@ def test_flat_input_gives_no_nan():
     (dict(vertices=100, anisotropy=2.0), "anisotropy"),
     (dict(vertices=100, anisotropy=float("nan")), "anisotropy"),
     (dict(vertices=100, curvature_radius=-1), "curvature_radius"),
+    (dict(vertices=100, lp=3), "lp, the Lp exponent"),
+    (dict(vertices=100, lp=10), "lp, the Lp exponent"),
+    (dict(vertices=100, lp=-2), "lp, the Lp exponent"),
     (dict(), "vertex count or edge length"),
     (dict(vertices=5), "too few"),
 ])
@@ -97,6 +105,12 @@ def test_cli_anisotropy_and_quads(tmp_path):
     # Read back, the quads are split into the triangles they were made of.
     V2, F2 = tessa.read_mesh(str(tmp_path / "quads.obj"))
     assert len(V2) == report["vertices"] and len(F2) == report["faces"]
-    for bad in (["--quads"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"]):
+    run = cli("remesh", source, tmp_path / "lp.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--quads")
+    assert run.returncode == 0, run.stderr
+    lp = json.loads(run.stdout)
+    assert lp["genus"] == 1 and lp["nonmanifold_edges"] == 0 and lp["quad_area_pct"] > report["quad_area_pct"]
+    for bad in (["--quads"], ["--lp", "6"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"]):
         run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, *bad)
         assert run.returncode == 2, (bad, run.stderr)
+    run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, "--anisotropy", 0.05, "--lp", 5)
+    assert run.returncode == 1 and "Lp exponent" in run.stderr, run.stderr
