@@ -48,7 +48,7 @@ def test_operator_is_registered():
     operator = bpy.types.TESSA_OT_remesh_anisotropic
     assert {"REGISTER", "UNDO"} <= operator.bl_options
     names = {p.identifier for p in bpy.ops.tessa.remesh_anisotropic.get_rna_type().properties}
-    assert {"vertices", "edge_length", "anisotropy", "quads", "quad_angle", "preset", "feature_angle",
+    assert {"vertices", "edge_length", "anisotropy", "lp", "quads", "quad_angle", "preset", "feature_angle",
             "density_group", "new_object", "use_sharp_edges"} <= names
 
 
@@ -66,6 +66,12 @@ def test_torus_into_triangles_then_quads():
     check_topology(quads, reference, 1500)
     sizes = polygon_sizes(quads)
     assert set(sizes) <= {3, 4} and (sizes == 4).sum() > 0.3 * len(sizes), np.bincount(sizes)
+
+    # Lp-CVT's square cells pair into more quads.
+    lp_quads = remeshed("Torus", vertices=1500, anisotropy=0.0, lp=6, quads=True, quad_angle=40.0, new_object=True)
+    check_topology(lp_quads, reference, 1500)
+    lp_sizes = polygon_sizes(lp_quads)
+    assert set(lp_sizes) <= {3, 4} and (lp_sizes == 4).mean() > (sizes == 4).mean(), np.bincount(lp_sizes)
 
 
 def test_planar_uv_map_transfers_exactly_onto_quads():
@@ -141,6 +147,12 @@ def test_errors_leave_the_mesh_untouched():
     with bt.operator_error("Anisotropic Remesh", "no faces"):
         bpy.ops.tessa.remesh_anisotropic(vertices=100)
     bt.assert_same_snapshot(before, bt.mesh_snapshot(loose.data))
+    bt.open_sample("primitives.blend")
+    torus = bt.activate("Torus")
+    before = bt.mesh_snapshot(torus.data)
+    with bt.operator_error("Anisotropic Remesh", "Lp exponent"):
+        bpy.ops.tessa.remesh_anisotropic(vertices=500, lp=3)
+    bt.assert_same_snapshot(before, bt.mesh_snapshot(torus.data))
 
 
 bt.run_tests(dict(globals()))

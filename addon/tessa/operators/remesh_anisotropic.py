@@ -3,7 +3,9 @@
 The engine is _tessa.remesh_anisotropic: the restricted centroidal Voronoi tessellation of
 tessa.remesh_isotropic, run on the surface lifted to 6D as (x, anisotropy·D·n(x)) with D the
 bounding-box diagonal and n the normal, so that triangles stretch along the directions of least
-curvature and gather where the surface bends. With Quads, pairs of triangles that make near-square
+curvature and gather where the surface bends. With an Lp exponent p (even, 2 to 8), the seeds minimise
+the Lp-CVT energy in 3D instead (Lévy & Liu 2010): per face a metric from a smooth field of the
+principal directions, so that for larger p the cells become squares along it. With Quads, pairs of triangles that make near-square
 quads along the principal directions are merged, and the result is a quad-dominant mesh.
 
 Everything else — where the result goes, what is carried over (UV maps, colors, vertex groups,
@@ -13,7 +15,8 @@ Presets set the anisotropy, feature angle and quad options together:
 
 - Smooth: organic shapes (anisotropy 0.04, creases above 60°);
 - Mechanical: CAD parts with sharp edges (anisotropy 0.02, creases above 30°, sharp edges kept);
-- Quad-dominant: quads where the pairs are within 90° ± 35° (anisotropy 0.04).
+- Quad-dominant: Lp-CVT with p = 6 and no stretch (anisotropy 0), whose square cells along the
+  principal directions pair into quads within 90° ± 35°.
 """
 
 import bpy
@@ -21,9 +24,9 @@ import bpy
 from .remesh import RemeshOperator
 
 PRESETS = {
-    "SMOOTH": dict(anisotropy=0.04, feature_angle=60.0, use_sharp_edges=True, quads=False),
-    "MECHANICAL": dict(anisotropy=0.02, feature_angle=30.0, use_sharp_edges=True, quads=False),
-    "QUAD_DOMINANT": dict(anisotropy=0.04, feature_angle=45.0, use_sharp_edges=True, quads=True, quad_angle=35.0),
+    "SMOOTH": dict(anisotropy=0.04, lp=0, feature_angle=60.0, use_sharp_edges=True, quads=False),
+    "MECHANICAL": dict(anisotropy=0.02, lp=0, feature_angle=30.0, use_sharp_edges=True, quads=False),
+    "QUAD_DOMINANT": dict(anisotropy=0.0, lp=6, feature_angle=45.0, use_sharp_edges=True, quads=True, quad_angle=35.0),
 }
 
 
@@ -45,12 +48,18 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         items=[("CUSTOM", "Custom", "The settings as they are"),
                ("SMOOTH", "Smooth", "Organic shapes: moderate anisotropy, only strong creases kept"),
                ("MECHANICAL", "Mechanical", "CAD parts: gentle anisotropy, creases above 30° and sharp edges kept"),
-               ("QUAD_DOMINANT", "Quad-dominant", "Pairs of triangles merged into near-square quads")],
+               ("QUAD_DOMINANT", "Quad-dominant", "Square Lp-CVT cells (p = 6) paired into near-square quads")],
         description="Set the anisotropy, feature angle and quad options for a kind of shape")
     anisotropy: bpy.props.FloatProperty(
         name="Anisotropy", default=0.04, min=0.0, max=1.0, soft_max=0.2, precision=3, step=1,
         description="Strength s of the 6D lift (x, s·diagonal·normal): higher stretches triangles more along "
-                    "the flatter direction and packs more of them where the surface bends; 0 makes isotropic cells")
+                    "the flatter direction and packs more of them where the surface bends; 0 makes isotropic cells. "
+                    "With an Lp exponent, the same stretch of its cells (0: squares)")
+    lp: bpy.props.IntProperty(
+        name="Lp Exponent", default=0, min=0, max=8, step=2,
+        description="0: the 6D lift. An even p from 2 to 8: Lp-CVT instead, cells aligned with a smooth field "
+                    "of the principal directions and stretched as the lift of this anisotropy would; larger p "
+                    "makes them more square (6 for quads)")
     quads: bpy.props.BoolProperty(
         name="Quads", default=False,
         description="Merge pairs of triangles into quads close to squares along the principal directions "
@@ -66,6 +75,7 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         layout.prop(self, "preset")
         column = layout.column()
         column.prop(self, "anisotropy")
+        column.prop(self, "lp")
         column.prop(self, "quads")
         row = column.row()
         row.active = self.quads
@@ -80,7 +90,7 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         return super().gather(context)
 
     def engine_options(self):
-        return dict(anisotropy=self.anisotropy, quads=self.quads, quad_angle=self.quad_angle)
+        return dict(anisotropy=self.anisotropy, lp=self.lp, quads=self.quads, quad_angle=self.quad_angle)
 
     def apply(self, context, inputs, result):
         super().apply(context, inputs, result)
