@@ -391,7 +391,7 @@ def test_panel_shows_the_settings_and_the_report():
     assert [idname for idname, _ in layout.operators] == ["tessa.remesh_isotropic", "tessa.remesh_anisotropic"]
     shown = [name for _, name in layout.props]
     assert shown == ["vertices", "edge_length", "adaptivity", "feature_angle", "density_group", "new_object",
-                     "preset", "anisotropy", "quads"]
+                     "preset", "anisotropy", "lp", "quads"]
     # The button runs with the settings shown: the operator's last-used properties.
     settings = bpy.context.window_manager.operator_properties_last("tessa.remesh_isotropic")
     settings.vertices, settings.lbfgs = 1234, 17

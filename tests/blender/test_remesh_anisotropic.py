@@ -123,10 +123,11 @@ def test_panel_button_runs_with_the_shown_settings():
     wm = bpy.context.window_manager
     wm.operator_properties_last("tessa.remesh_isotropic").vertices = 1234
     wm.operator_properties_last("tessa.remesh_anisotropic").anisotropy = 0.07
+    wm.operator_properties_last("tessa.remesh_anisotropic").lp = 4
     layout = bt.draw_panel(bpy.types.VIEW3D_PT_tessa_remesh)
     buttons = dict(layout.operators)
     button = buttons["tessa.remesh_anisotropic"]
-    assert button.vertices == 1234 and abs(button.anisotropy - 0.07) < 1e-6
+    assert button.vertices == 1234 and abs(button.anisotropy - 0.07) < 1e-6 and button.lp == 4
 
 
 def test_redo_panel_draws_every_setting():

@@ -17,7 +17,7 @@ from .sidebar import SidebarPanel, draw_phases, labelled_row, settings_button
 OPERATOR = "tessa.remesh_isotropic"
 ANISOTROPIC = "tessa.remesh_anisotropic"
 # The anisotropic remesher's own settings; the others are shared with the isotropic one's.
-ANISOTROPIC_SETTINGS = ("preset", "anisotropy", "quads", "quad_angle")
+ANISOTROPIC_SETTINGS = ("preset", "anisotropy", "lp", "quads", "quad_angle")
 
 
 class VIEW3D_PT_tessa_remesh(SidebarPanel, bpy.types.Panel):
@@ -44,6 +44,7 @@ class VIEW3D_PT_tessa_remesh(SidebarPanel, bpy.types.Panel):
         column = layout.column(align=True)
         column.prop(anisotropic, "preset", text="")
         column.prop(anisotropic, "anisotropy")
+        column.prop(anisotropic, "lp")
         column.prop(anisotropic, "quads")
         button = settings_button(layout, ANISOTROPIC, settings, "MOD_REMESH")
         for name in ANISOTROPIC_SETTINGS:  # the preset first: it sets the others
