@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "tessa/fitting_flips.h"
 #include "tessa/io.h"
@@ -18,11 +19,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-RemeshResult remesh(const Mesh& mesh, long long vertices, double anisotropy, int threads = 0) {
+RemeshResult remesh(const Mesh& mesh, long long vertices, double anisotropy, int threads = 0, int lp = 0) {
   AnisotropicOptions options;
   options.vertices = vertices;
   options.anisotropy = anisotropy;
   options.threads = threads;
+  options.lp = lp;
   Progress progress;
   return remesh_anisotropic(mesh, options, progress);
 }
@@ -120,21 +122,26 @@ TEST(RemeshAnisotropic, SharedMeshesKeepTheirTopology) {
     const std::string path = test::shared_mesh_path(name);
     if (path.empty()) GTEST_SKIP() << "needs the shared test meshes from " TESSA_SHARED_MESHES ", absent in a fresh clone";
     const Mesh input = read_mesh(path);
-    const QualityReport before = test::quality_of(input), after = test::quality_of(remesh(input, 3000, 0.04).mesh, &input);
-    EXPECT_NEAR(double(after.vertices), 3000.0, 240.0) << name;
-    EXPECT_EQ(after.nonmanifold_edges, 0) << name;
-    EXPECT_EQ(after.boundary_loops, before.boundary_loops) << name;
-    EXPECT_EQ(after.components, before.components) << name;
-    EXPECT_EQ(after.genus, before.genus) << name;
-    EXPECT_LT(*after.hausdorff_pct_diag, 1.0) << name;
+    const QualityReport before = test::quality_of(input);
+    for (const int lp : {0, 6}) {
+      const QualityReport after = test::quality_of(remesh(input, 3000, 0.04, 0, lp).mesh, &input);
+      EXPECT_NEAR(double(after.vertices), 3000.0, 240.0) << name << " lp " << lp;
+      EXPECT_EQ(after.nonmanifold_edges, 0) << name << " lp " << lp;
+      EXPECT_EQ(after.boundary_loops, before.boundary_loops) << name << " lp " << lp;
+      EXPECT_EQ(after.components, before.components) << name << " lp " << lp;
+      EXPECT_EQ(after.genus, before.genus) << name << " lp " << lp;
+      EXPECT_LT(*after.hausdorff_pct_diag, 1.0) << name << " lp " << lp;
+    }
   }
 }
 
 TEST(RemeshAnisotropic, SameResultWhateverTheThreads) {
   const Mesh sphere = test::icosphere(3);
-  const RemeshResult one = remesh(sphere, 300, 0.05, 1), two = remesh(sphere, 300, 0.05, 2);
-  EXPECT_TRUE(one.mesh.V == two.mesh.V);
-  EXPECT_TRUE(one.mesh.F == two.mesh.F);
+  for (const int lp : {0, 6}) {
+    const RemeshResult one = remesh(sphere, 300, 0.05, 1, lp), two = remesh(sphere, 300, 0.05, 2, lp);
+    EXPECT_TRUE(one.mesh.V == two.mesh.V) << "lp " << lp;
+    EXPECT_TRUE(one.mesh.F == two.mesh.F) << "lp " << lp;
+  }
 }
 
 TEST(RemeshAnisotropic, RejectsBadOptions) {
@@ -144,6 +151,7 @@ TEST(RemeshAnisotropic, RejectsBadOptions) {
   test::expect_input_error([&] { remesh(sphere, 100, std::numeric_limits<double>::quiet_NaN()); }, "anisotropy");
   test::expect_input_error([&] { remesh(sphere, 0, 0.05); }, "vertex count or edge length");
   test::expect_input_error([&] { remesh(test::three_page_book(), 100, 0.05); }, "non-manifold");
+  for (const int lp : {-2, 1, 3, 10}) test::expect_input_error([&] { remesh(sphere, 100, 0.05, 0, lp); }, "the Lp exponent");
   AnisotropicOptions options;
   options.vertices = 100;
   options.curvature_radius = -1;
@@ -197,10 +205,16 @@ TEST(QuadDominant, RhombiOfEquilateralTrianglesAndCreasesStayTriangles) {
   EXPECT_EQ(pair_triangles(fold.V, fold.F, {}).quads, 0);
 }
 
-TEST(RemeshAnisotropic, QuadDominantTorusIsAManifoldOfSquarishQuads) {
+// Lp-CVT's cells, squares along the principal directions when not stretched, pair into more quads.
+class QuadDominantTorus : public testing::TestWithParam<std::tuple<int, double, double>> {};
+
+TEST_P(QuadDominantTorus, IsAManifoldOfSquarishQuads) {
+  const auto [lp, anisotropy, min_quad_area] = GetParam();
   const Mesh torus = test::torus(96, 32);
   AnisotropicOptions options;
   options.vertices = 1500;
+  options.anisotropy = anisotropy;
+  options.lp = lp;
   options.quads = true;
   options.quad_options.max_angle_deviation = 40;
   Progress progress;
@@ -208,7 +222,7 @@ TEST(RemeshAnisotropic, QuadDominantTorusIsAManifoldOfSquarishQuads) {
   const QuadDominantFaces& q = result.polygons;
   EXPECT_EQ(q.quads + q.triangles, q.polygon_sizes.size());
   EXPECT_EQ(2 * q.quads + q.triangles, result.mesh.F.rows());
-  EXPECT_GT(q.quad_area_fraction, 0.6);
+  EXPECT_GT(q.quad_area_fraction, min_quad_area);
   EXPECT_LE(quad_angle_deviation(result.mesh.V, q), 40 + 1e-9);
   // Closed and manifold as polygons: every edge has two polygons, each using it once each way.
   const PolygonEdges edges = polygon_edges(q.corner_vertices, q.polygon_sizes, result.mesh.V.rows());
@@ -218,6 +232,9 @@ TEST(RemeshAnisotropic, QuadDominantTorusIsAManifoldOfSquarishQuads) {
   // Euler characteristic of a torus.
   EXPECT_EQ(result.mesh.V.rows() - edges.E.rows() + q.polygon_sizes.size(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(RemeshAnisotropic, QuadDominantTorus,
+                         testing::Values(std::make_tuple(0, 0.04, 0.6), std::make_tuple(6, 0.0, 0.85)));
 
 // A rhombus on a cylinder of radius 1 around z: the diagonal across the bend cuts inside, the one
 // along the axis lies on the surface, so the flip goes that way unless the edge is locked.
