@@ -2,10 +2,11 @@
 // on the public test meshes. Prints a table (quality report of each output against its input,
 // wall time and Tessa's time per phase) and, with --json FILE, the same rows for bench/remesh.sh.
 //
-//   bench_remesh [--meshes DIR] [--threads T] [--json FILE] [--only NAME]
+//   bench_remesh [--meshes DIR] [--threads T] [--json FILE] [--only NAME] [--anisotropy S [--lp P]]
 //
 // With --anisotropy S it compares instead, at 2,000 and 5,000 vertices on fandisk, Spot and the
-// bunny, the isotropic remesher with the anisotropic one of strength S and its quad-dominant output:
+// bunny, the isotropic remesher with the anisotropic one of strength S (with --lp P, its Lp-CVT mode;
+// S may then be 0) and its quad-dominant output:
 // Hausdorff distance (and its ratio to the isotropic one), time, the quads' share of the area, and
 // how well edges follow the principal directions where the curvature is clearly anisotropic.
 #include <CGAL/Polygon_mesh_processing/remesh.h>
@@ -161,7 +162,7 @@ double mean_distance(const tessa::Mesh& a, const tessa::Mesh& b, int samples) {
   return 0.5 * (one_way(a, b) + one_way(b, a));
 }
 
-int anisotropic_comparison(const std::string& directory, double anisotropy, int threads, const std::string& only) {
+int anisotropic_comparison(const std::string& directory, double anisotropy, int lp, int threads, const std::string& only) {
   std::printf("| mesh | method | verts | min ∠ | mean min ∠ | %% < 30° | Q mean | Q min | Hausdorff %% | manifold | comp/loops/nm/genus | s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> notes;
@@ -184,6 +185,7 @@ int anisotropic_comparison(const std::string& directory, double anisotropy, int 
       tessa::AnisotropicOptions options;
       static_cast<tessa::RemeshOptions&>(options) = iso;
       options.anisotropy = anisotropy;
+      options.lp = lp;
       start = std::chrono::steady_clock::now();
       const tessa::RemeshResult anisotropic = tessa::remesh_anisotropic(input, options, progress);
       Row row{file, "aniso", seconds_since(start)};
@@ -221,6 +223,7 @@ int main(int argc, char** argv) {
   std::string json_path, only;
   int threads = 0;
   double anisotropy = 0;
+  int lp = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--meshes") directory = argv[i + 1];
@@ -228,6 +231,7 @@ int main(int argc, char** argv) {
     else if (flag == "--json") json_path = argv[i + 1];
     else if (flag == "--only") only = argv[i + 1];
     else if (flag == "--anisotropy") anisotropy = std::atof(argv[i + 1]);
+    else if (flag == "--lp") lp = std::atoi(argv[i + 1]);
   }
   if (!std::filesystem::exists(directory)) {
     std::fprintf(stderr, "bench_remesh: the test meshes are not in %s (give --meshes DIR)\n", directory.c_str());
@@ -235,7 +239,7 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-  if (anisotropy > 0) return anisotropic_comparison(directory, anisotropy, threads, only);
+  if (anisotropy > 0 || lp > 0) return anisotropic_comparison(directory, anisotropy, lp, threads, only);
   const std::vector<Case> cases = {{"stanford-bunny.obj", 10000}, {"fandisk.off", 5000}, {"spot.obj", 5000},
                                    {"3holes.off", 5000},          {"camelhead.off", 5000}};
   std::printf("| mesh | method | verts | min ∠ | mean min ∠ | %% < 30° | Q mean | Q min | Hausdorff %% | manifold | comp/loops/nm/genus | s |\n");

@@ -45,13 +45,17 @@ Mesh thin_torus() {
   });
 }
 
+// Umbilic everywhere: Lp-CVT's metrics come from the curvature field's arbitrary frames.
 TEST(RemeshAnisotropic, SphereKeepsTopologyAndShape) {
   const Mesh sphere = test::icosphere(4);
-  const RemeshResult result = remesh(sphere, 800, 0.05);
-  const QualityReport q = test::quality_of(result.mesh);
-  EXPECT_NEAR(double(q.vertices), 800.0, 40.0);
-  expect_closed_manifold(q, 0);
-  for (Eigen::Index v = 0; v < result.mesh.V.rows(); ++v) EXPECT_NEAR(result.mesh.V.row(v).norm(), 1.0, 2e-3);
+  for (const int lp : {0, 6}) {
+    const RemeshResult result = remesh(sphere, 800, 0.05, 0, lp);
+    ASSERT_TRUE(result.mesh.V.allFinite());
+    const QualityReport q = test::quality_of(result.mesh);
+    EXPECT_NEAR(double(q.vertices), 800.0, 40.0) << "lp " << lp;
+    expect_closed_manifold(q, 0);
+    for (Eigen::Index v = 0; v < result.mesh.V.rows(); ++v) EXPECT_NEAR(result.mesh.V.row(v).norm(), 1.0, 2e-3);
+  }
 }
 
 TEST(RemeshAnisotropic, ThinTorusIsCloserThanIsotropicAtTheSameCount) {

@@ -75,10 +75,11 @@ def test_bad_options_raise_input_error(options, fragment):
         tessa.remesh_anisotropic(V, F, **options)
 
 
-def test_cancel():
+@pytest.mark.parametrize("lp", [0, 6])
+def test_cancel(lp):
     V, F = torus(60, 20)
     with pytest.raises(tessa.Cancelled):
-        tessa.remesh_anisotropic(V, F, vertices=500, progress=lambda fraction: fraction < 0.2)
+        tessa.remesh_anisotropic(V, F, vertices=500, lp=lp, progress=lambda fraction: fraction < 0.2)
 
 
 def cli(*args):
