@@ -27,9 +27,9 @@ struct LpEnergy {
   RestrictedVoronoiDiagram<3>::Points gradient;  // n×3, with respect to each seed
 };
 
-// F_p and ∇F_p for the seeds of `rvd` (ordinary diagram: its power weights, if any, are ignored
-// and must be zero). `metrics` has one matrix per facet; `p` is even, 2 to 8. The facets' density
-// is not used: scale M_f to refine. Parallel over the diagram's blocks, deterministic.
+// F_p and ∇F_p for the seeds of `rvd`, which must be an ordinary diagram (set without power
+// weights). `metrics` has one matrix per facet; `p` is even, 2 to 8. The facets' density is not
+// used: scale M_f to refine. Parallel over the diagram's blocks, deterministic.
 LpEnergy lp_energy(const RestrictedVoronoiDiagram<3>& rvd, const FacetMetrics& metrics, int p, Progress& progress);
 
 // Throws InputError unless p is an even integer from 2 to 8.

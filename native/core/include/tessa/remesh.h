@@ -62,7 +62,8 @@ struct AnisotropicOptions : RemeshOptions {
   // 0: the normal embedding above. An even p from 2 to 8: Lp-CVT in 3D instead (Lévy & Liu 2010),
   // with the metric of each facet from a smooth cross field of the principal directions, scaled
   // along them as the normal embedding of strength `anisotropy` would; for larger p the cells tend
-  // to squares aligned with the field. Typical for quad-dominant output: 6.
+  // to squares aligned with the field. Typical for quad-dominant output: 6 with anisotropy 0 (square
+  // cells; stretched ones pair into fewer quads).
   int lp = 0;
   // Quad-dominant output: triangles paired into quads aligned with the principal directions.
   bool quads = false;
@@ -78,7 +79,8 @@ RemeshResult remesh_isotropic(const Mesh& input, const IsotropicOptions& options
 // surface meshing with Voronoi parallel linear enumeration", IMR 2012): with the same requirements,
 // guarantees on topology, boundaries and creases, and the same target count, the vertices follow
 // the curvature. Normals come from the smoothed curvature field (curvature.h), so scan noise does
-// not scatter the cells. No isotropic smoothing follows, as it would undo the anisotropy.
+// not scatter the cells. No isotropic smoothing follows, as it would undo the anisotropy. With `lp`,
+// the seeds minimise the Lp-CVT energy on the surface in 3D instead (lp_cvt.h).
 RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& options, Progress& progress);
 
 }  // namespace tessa

@@ -32,14 +32,20 @@ Eigen::MatrixXd smooth_cross_field(const Eigen::MatrixXd& V, const Eigen::Matrix
   };
   std::vector<std::complex<double>> cross(count, 0.0), next(count);
   for (Eigen::Index v = 0; v < n; ++v) cross[size_t(v)] = field.anisotropy[v];
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> current(n, 3);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    tbb::parallel_for(Eigen::Index(0), n, [&](Eigen::Index v) { current.row(v) = direction(v, cross[size_t(v)]).transpose(); });
     tbb::parallel_for(Eigen::Index(0), n, [&](Eigen::Index v) {
       std::complex<double> sum = options.anchor * field.anisotropy[v];
       const Eigen::Vector3d b1 = field.direction1.row(v).transpose(), b2 = field.direction2.row(v).transpose();
       for (int u : neighbours[size_t(v)]) {
         if (cross[size_t(u)] == 0.0) continue;
-        const Eigen::Vector3d d = direction(u, cross[size_t(u)]);
-        sum += std::polar(1.0, 4 * std::atan2(d.dot(b2), d.dot(b1)));
+        // The neighbour's direction in this vertex's frame, as e^{iφ}; its cross is e^{4iφ}.
+        const std::complex<double> z(current.row(u).dot(b1), current.row(u).dot(b2));
+        const double length = std::abs(z);
+        if (!(length > 0)) continue;
+        const std::complex<double> square = (z / length) * (z / length);
+        sum += square * square;
       }
       next[size_t(v)] = std::abs(sum) > 1e-12 ? sum / std::abs(sum) : 0.0;
     });
