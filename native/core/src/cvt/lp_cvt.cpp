@@ -37,17 +37,29 @@ struct Contribution {
   Vector3 gradient;
 };
 
+// Per polygon vertex: its position C, U = M(C − x_i), and ∂E/∂U, ∂E/∂C (kept between polygons).
+struct PolygonScratch {
+  std::vector<Vector3> C, U, dU, dC;
+};
+
 // The energy of seed i's polygon in facet f, and its gradient with respect to x_i and to the seeds
 // whose bisectors make the polygon's vertices (appended to `out`).
 double polygon_energy(const RestrictedVoronoiDiagram<3>& rvd, int f, int i, const RestrictedPolygon& polygon,
-                      const Eigen::Matrix3d& M, int p, std::vector<Contribution>& out) {
+                      const Eigen::Matrix3d& M, int p, PolygonScratch& scratch, std::vector<Contribution>& out) {
   const auto& facet = rvd.facet(f);
   const auto& seeds = rvd.seeds();
   const Vector3 xi = seeds.row(i).transpose();
   const Vector3 normal = facet.e1.cross(facet.e2) / facet.jacobian;
   const int n = polygon.size;
   const auto count = static_cast<size_t>(n);
-  std::vector<Vector3> C(count), U(count), dU(count, Vector3::Zero()), dC(count, Vector3::Zero());
+  std::vector<Vector3>& C = scratch.C;
+  std::vector<Vector3>& U = scratch.U;
+  std::vector<Vector3>& dU = scratch.dU;
+  std::vector<Vector3>& dC = scratch.dC;
+  C.resize(count);
+  U.resize(count);
+  dU.assign(count, Vector3::Zero());
+  dC.assign(count, Vector3::Zero());
   for (int t = 0; t < n; ++t) {
     C[t] = rvd.point(f, polygon.vertices[t].u, polygon.vertices[t].v);
     U[t] = M * (C[t] - xi);
@@ -127,12 +139,13 @@ LpEnergy lp_energy(const RestrictedVoronoiDiagram<3>& rvd, const FacetMetrics& m
   struct Block {
     double energy = 0;
     std::vector<Contribution> contributions;
+    PolygonScratch scratch;
   };
   std::vector<Block> per_block(size_t(rvd.blocks()));
   rvd.for_each_polygon(
       [&](int block, int f, int i, const RestrictedPolygon& polygon) {
         Block& b = per_block[size_t(block)];
-        b.energy += polygon_energy(rvd, f, i, polygon, metrics[size_t(f)], p, b.contributions);
+        b.energy += polygon_energy(rvd, f, i, polygon, metrics[size_t(f)], p, b.scratch, b.contributions);
       },
       progress);
   LpEnergy result;
