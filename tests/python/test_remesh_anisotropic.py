@@ -67,12 +67,20 @@ def test_flat_input_gives_no_nan(lp, min_q_mean):
     (dict(vertices=100, lp=10), "lp, the Lp exponent"),
     (dict(vertices=100, lp=-2), "lp, the Lp exponent"),
     (dict(), "vertex count or edge length"),
-    (dict(vertices=5), "too few"),
+    (dict(vertices=3), "at least 4"),
 ])
 def test_bad_options_raise_input_error(options, fragment):
     V, F = torus(30, 10)
     with pytest.raises(tessa.InputError, match=fragment):
         tessa.remesh_anisotropic(V, F, **options)
+
+
+@pytest.mark.parametrize("lp", [0, 6])
+def test_too_few_vertices_are_raised_to_keep_the_torus(lp):
+    V, F = torus(30, 10)
+    _, _, report = tessa.remesh_anisotropic(V, F, vertices=10, lp=lp)
+    assert report["genus"] == 1 and report["components"] == 1
+    assert report["refinements"] >= 1 and report["topology_kept"]
 
 
 @pytest.mark.parametrize("lp", [0, 6])

@@ -202,15 +202,8 @@ remesh_stages::Extracted optimised_dual(const remesh_stages::Surface& surface, c
   return extracted;
 }
 
-}  // namespace
-
-RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& options, Progress& progress) {
+RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions& options, Progress& progress) {
   using namespace remesh_stages;
-  // Beyond 1 the normals outweigh the positions: cells on distant parts facing the same way merge.
-  if (!(options.anisotropy >= 0 && options.anisotropy <= 1)) throw InputError("anisotropy must be between 0 and 1");
-  if (!(options.curvature_radius >= 0) || !std::isfinite(options.curvature_radius))
-    throw InputError("curvature_radius must be >= 0");
-  if (options.lp != 0) require_lp_exponent(options.lp);
   return with_threads(options.threads, [&] {
     RemeshResult result;
     PhaseTimer timer(result.seconds);
@@ -276,8 +269,22 @@ RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& opt
       timer.end("quads");
     }
     result.mesh = surface.to_input_frame(std::move(out));
+    result.topology_kept = same_topology(surface.topology, result.mesh);
     progress.report(1.0);
     return result;
+  });
+}
+
+}  // namespace
+
+RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& options, Progress& progress) {
+  // Beyond 1 the normals outweigh the positions: cells on distant parts facing the same way merge.
+  if (!(options.anisotropy >= 0 && options.anisotropy <= 1)) throw InputError("anisotropy must be between 0 and 1");
+  if (!(options.curvature_radius >= 0) || !std::isfinite(options.curvature_radius))
+    throw InputError("curvature_radius must be >= 0");
+  if (options.lp != 0) require_lp_exponent(options.lp);
+  return remesh_stages::keeping_topology(input, options, [&](const AnisotropicOptions& attempt) {
+    return remesh_anisotropic_once(input, attempt, progress);
   });
 }
 
