@@ -115,24 +115,48 @@ void print_row(const Row& r) {
 
 // Mean angle (degrees) between each edge of `mesh` and the nearer principal direction of the input
 // at the input vertex nearest to the edge's midpoint, over the edges where |k1| > 3·|k2| there.
-double edge_field_angle(const tessa::Mesh& mesh, const tessa::Mesh& input, const tessa::CurvatureField& field) {
+// Mean angle between the edges (a, b) of a mesh over V and the nearer principal direction of the
+// input, where its curvature is clearly anisotropic (|k1| > 3 |k2|).
+double edge_field_angle(const Eigen::MatrixXd& V, const std::vector<std::pair<int, int>>& edges,
+                        const tessa::Mesh& input, const tessa::CurvatureField& field) {
   const tessa::PointIndex<3>::Points points = input.V;  // the index refers to it
   const tessa::PointIndex<3> index(points);
   double sum = 0;
   long long count = 0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      if (a > b) continue;  // each interior edge once (boundary edges once or not at all)
-      const Eigen::Vector3d p = mesh.V.row(a), q = mesh.V.row(b), mid = 0.5 * (p + q);
-      const int v = index.nearest(mid.data());
-      if (!(std::abs(field.k1[v]) > 3 * std::abs(field.k2[v]))) continue;
-      const Eigen::Vector3d n = field.normal.row(v), e = ((q - p) - (q - p).dot(n) * n).normalized();
-      const double c = std::max(std::abs(e.dot(field.direction1.row(v))), std::abs(e.dot(field.direction2.row(v))));
-      sum += std::acos(std::min(1.0, c)) * 180 / M_PI;
-      ++count;
-    }
+  for (const auto& [a, b] : edges) {
+    const Eigen::Vector3d p = V.row(a), q = V.row(b), mid = 0.5 * (p + q);
+    const int v = index.nearest(mid.data());
+    if (!(std::abs(field.k1[v]) > 3 * std::abs(field.k2[v]))) continue;
+    const Eigen::Vector3d n = field.normal.row(v), e = ((q - p) - (q - p).dot(n) * n).normalized();
+    const double c = std::max(std::abs(e.dot(field.direction1.row(v))), std::abs(e.dot(field.direction2.row(v))));
+    sum += std::acos(std::min(1.0, c)) * 180 / M_PI;
+    ++count;
+  }
   return count ? sum / double(count) : 0;
+}
+
+// Each edge of the triangles once (a < b; boundary edges once or not at all).
+std::vector<std::pair<int, int>> triangle_edges(const Eigen::MatrixXi& F) {
+  std::vector<std::pair<int, int>> edges;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) < F(f, (k + 1) % 3)) edges.emplace_back(F(f, k), F(f, (k + 1) % 3));
+  return edges;
+}
+
+// Each edge of the quad-dominant polygons once: the diagonals of the merged pairs are gone.
+std::vector<std::pair<int, int>> polygon_edges(const tessa::QuadDominantFaces& faces) {
+  std::vector<std::pair<int, int>> edges;
+  int corner = 0;
+  for (Eigen::Index p = 0; p < faces.polygon_sizes.size(); ++p) {
+    const int size = faces.polygon_sizes[p];
+    for (int k = 0; k < size; ++k) {
+      const int a = faces.corner_vertices[corner + k], b = faces.corner_vertices[corner + (k + 1) % size];
+      if (a < b) edges.emplace_back(a, b);
+    }
+    corner += size;
+  }
+  return edges;
 }
 
 // Mean distance from `samples` area-uniform points of a (fixed seed) to b, and from b's to a, averaged:
@@ -197,15 +221,18 @@ int anisotropic_comparison(const std::string& directory, double anisotropy, int 
       Row quad_row{file, "quads", seconds_since(start)};
       quad_row.report = tessa::quality_report(quads.mesh, &input, {}, progress);  // of their triangles
       print_row(quad_row);
-      char note[512];
+      char note[640];
       std::snprintf(note, sizeof note,
                     "%s at %lld: Hausdorff aniso/iso %.2f, mean distance aniso/iso %.2f, time aniso/iso %.2f, "
-                    "edge-to-field angle iso %.1f° aniso %.1f°, "
+                    "edge-to-field angle iso %.1f° aniso %.1f° quad-dominant %.1f°, "
                     "quads %lld + triangles %lld, quad area %.1f%%, quad angles within 90° ± %.1f°",
                     file.c_str(), vertices, row.report.hausdorff_pct_diag.value_or(-1) / iso_row.report.hausdorff_pct_diag.value_or(-1),
                     mean_distance(anisotropic.mesh, input, 100000) / mean_distance(isotropic.mesh, input, 100000),
-                    row.seconds / iso_row.seconds, edge_field_angle(isotropic.mesh, input, field),
-                    edge_field_angle(anisotropic.mesh, input, field), quads.polygons.quads, quads.polygons.triangles,
+                    row.seconds / iso_row.seconds,
+                    edge_field_angle(isotropic.mesh.V, triangle_edges(isotropic.mesh.F), input, field),
+                    edge_field_angle(anisotropic.mesh.V, triangle_edges(anisotropic.mesh.F), input, field),
+                    edge_field_angle(quads.mesh.V, polygon_edges(quads.polygons), input, field),
+                    quads.polygons.quads, quads.polygons.triangles,
                     100 * quads.polygons.quad_area_fraction, quads.polygons.max_angle_deviation);
       notes.push_back(note);
       std::fflush(stdout);
