@@ -81,7 +81,8 @@ py::tuple remesh_isotropic_binding(py::handle V, py::handle F, long long vertice
 }
 
 py::tuple remesh_anisotropic_binding(py::handle V, py::handle F, long long vertices, double edge_length, double anisotropy,
-                                     double curvature_radius, int lp, bool quads, double quad_angle, int lloyd, int lbfgs,
+                                     double curvature_radius, int lp, py::handle field, bool quads, double quad_angle,
+                                     int lloyd, int lbfgs,
                                      double adaptivity, double feature_angle,
                                      py::handle sharp_edges, bool preserve_boundary, bool project, unsigned seed, int threads,
                                      py::handle weights, py::object progress, bool report) {
@@ -92,6 +93,7 @@ py::tuple remesh_anisotropic_binding(py::handle V, py::handle F, long long verti
   options.anisotropy = anisotropy;
   options.curvature_radius = curvature_radius;
   options.lp = lp;
+  if (!field.is_none()) options.field = to_matrix(field, "field", 3);
   options.quads = quads;
   options.quad_options.max_angle_deviation = quad_angle;
   return remesh_with_report(
@@ -150,7 +152,7 @@ was doubled because fewer vertices broke the input's topology) and "topology_kep
 
   m.def("remesh_anisotropic", &remesh_anisotropic_binding, py::arg("V"), py::arg("F"), py::kw_only(),
         py::arg("vertices") = 0, py::arg("edge_length") = 0.0, py::arg("anisotropy") = 0.04,
-        py::arg("curvature_radius") = 0.0, py::arg("lp") = 0, py::arg("quads") = false, py::arg("quad_angle") = 30.0, py::arg("lloyd") = 5, py::arg("lbfgs") = 30, py::arg("adaptivity") = 0.0,
+        py::arg("curvature_radius") = 0.0, py::arg("lp") = 0, py::arg("field") = py::none(), py::arg("quads") = false, py::arg("quad_angle") = 30.0, py::arg("lloyd") = 5, py::arg("lbfgs") = 30, py::arg("adaptivity") = 0.0,
         py::arg("feature_angle") = 45.0, py::arg("sharp_edges") = py::none(), py::arg("preserve_boundary") = true,
         py::arg("project") = true, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("weights") = py::none(),
         py::arg("progress") = py::none(), py::arg("report") = true,
@@ -165,6 +167,8 @@ curvature_radius: radius of the curvature fit giving the normals (0: the target 
 lp: 0 for the 6D embedding; an even p from 2 to 8 for Lp-CVT in 3D instead (Lévy & Liu 2010), the
 metric per facet from a smooth cross field of the principal directions, stretched along them as the
 embedding of strength `anisotropy` would: cells tend to squares along the field (6 for quads).
+field: with lp, one 3D direction per face of F (m×3; zero rows: no preference) that the cells and
+quads follow instead of the principal directions.
 quads: quad-dominant output, triangles paired into quads along the principal directions; F is then
 a (corner_vertices, polygon_sizes) pair (as meshio.new_mesh takes it) and the report gains
 "quads", "quad_triangles", "quad_area_pct" and "quad_max_angle_deviation_deg"; the rest of the

@@ -130,11 +130,39 @@ def test_panel_button_runs_with_the_shown_settings():
     assert button.vertices == 1234 and abs(button.anisotropy - 0.07) < 1e-6 and button.lp == 4
 
 
+def test_lp_quads_follow_a_face_attribute():
+    bt.open_sample("primitives.blend")
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    u = np.linspace(-1, 1, 31)
+    x, y = np.meshgrid(u, u)
+    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    index = np.arange(31 * 31).reshape(31, 31)
+    grid = np.stack([index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1).reshape(-1, 4)
+    mesh = meshio.new_mesh("Flow", V, grid)
+    flow = mesh.attributes.new("Flow", "FLOAT_VECTOR", "FACE")
+    flow.data.foreach_set("vector", np.tile([np.cos(np.pi / 6), np.sin(np.pi / 6), 0.0], len(grid)))
+    plane = bpy.data.objects.new("Flow", mesh)
+    bpy.context.scene.collection.objects.link(plane)
+    with bt.operator_error("Anisotropic Remesh", "no vector attribute on its faces named 'Nope'"):
+        remeshed("Flow", vertices=600, anisotropy=0.0, lp=6, quads=True, field_attribute="Nope")
+    result = remeshed("Flow", vertices=600, anisotropy=0.0, lp=6, quads=True, field_attribute="Flow")
+    starts, sizes = meshio.polygon_corners(result.data)
+    corner_vertex = np.empty(len(result.data.loops), dtype=np.int32)
+    result.data.loops.foreach_get("vertex_index", corner_vertex)
+    quads = corner_vertex[starts[sizes == 4][:, None] + np.arange(4)]
+    P = meshio.vertex_positions(result.data)
+    edges = P[np.roll(quads, -1, axis=1)] - P[quads]
+    turn = np.degrees(np.arctan2(edges[..., 1], edges[..., 0])) - 30
+    assert len(quads) > 200
+    assert np.abs((turn + 45) % 90 - 45).mean() < 12
+
+
 def test_redo_panel_draws_every_setting():
     bt.open_sample("primitives.blend")
     bt.activate("Icosphere")
     layout = bt.RecordingLayout()
-    fake = type("Operator", (), {"layout": layout, "quads": False})()
+    fake = type("Operator", (), {"layout": layout, "quads": False, "lp": 0})()
     bpy.types.TESSA_OT_remesh_anisotropic.draw(fake, bpy.context)
     drawn = {name for _, name in layout.props}
     names = {p.identifier for p in bpy.ops.tessa.remesh_anisotropic.get_rna_type().properties} - {"rna_type"}

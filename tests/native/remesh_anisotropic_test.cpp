@@ -240,6 +240,48 @@ TEST_P(QuadDominantTorus, IsAManifoldOfSquarishQuads) {
 INSTANTIATE_TEST_SUITE_P(RemeshAnisotropic, QuadDominantTorus,
                          testing::Values(std::make_tuple(0, 0.04, 0.6), std::make_tuple(6, 0.0, 0.85)));
 
+// Mean deviation of the quads' edges from the nearer of the directions `angle` and angle + 90° (in
+// the XY plane), in degrees.
+double quad_edge_deviation(const Eigen::MatrixXd& V, const QuadDominantFaces& faces, double angle) {
+  double sum = 0;
+  int count = 0;
+  for (Eigen::Index p = 0, c = 0; p < faces.polygon_sizes.size(); c += faces.polygon_sizes[p++]) {
+    if (faces.polygon_sizes[p] != 4) continue;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d e = V.row(faces.corner_vertices[c + (k + 1) % 4]) - V.row(faces.corner_vertices[c + k]);
+      const double turn = std::atan2(e.y(), e.x()) * 180 / kPi - angle;
+      sum += std::abs(std::fmod(std::fmod(turn + 45, 90) + 90, 90) - 45);
+      ++count;
+    }
+  }
+  return count ? sum / count : 90;
+}
+
+TEST(RemeshAnisotropic, LpQuadsFollowAGivenField) {
+  const Mesh square = test::unit_square_grid(40);
+  for (const double angle : {0.0, 30.0}) {
+    AnisotropicOptions options;
+    options.vertices = 800;
+    options.anisotropy = 0;
+    options.lp = 6;
+    options.quads = true;
+    const Eigen::RowVector3d direction(std::cos(angle * kPi / 180), std::sin(angle * kPi / 180), 0);
+    options.field = direction.replicate(square.F.rows(), 1);
+    Progress progress;
+    const RemeshResult result = remesh_anisotropic(square, options, progress);
+    EXPECT_GT(result.polygons.quad_area_fraction, 0.8) << angle;
+    EXPECT_LT(quad_edge_deviation(result.mesh.V, result.polygons, angle), 12) << angle;
+  }
+  AnisotropicOptions options;
+  options.vertices = 100;
+  options.field = Eigen::MatrixXd::Zero(square.F.rows(), 3);
+  Progress progress;
+  test::expect_input_error([&] { remesh_anisotropic(square, options, progress); }, "needs Lp-CVT");
+  options.lp = 6;
+  options.field.conservativeResize(3, 3);
+  test::expect_input_error([&] { remesh_anisotropic(square, options, progress); }, "one 3D direction per face");
+}
+
 // A rhombus on a cylinder of radius 1 around z: the diagonal across the bend cuts inside, the one
 // along the axis lies on the surface, so the flip goes that way unless the edge is locked.
 TEST(FittingFlips, EdgesTurnAlongTheFlatDirection) {

@@ -75,6 +75,23 @@ def test_bad_options_raise_input_error(options, fragment):
         tessa.remesh_anisotropic(V, F, **options)
 
 
+def test_lp_quads_follow_a_face_field():
+    V, F = square(30)
+    direction = np.array([np.cos(np.pi / 6), np.sin(np.pi / 6), 0.0])
+    V2, (corners, sizes), report = tessa.remesh_anisotropic(
+        V, F, vertices=600, anisotropy=0, lp=6, quads=True, field=np.tile(direction, (len(F), 1)))
+    assert report["quad_area_pct"] > 80
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    quads = corners[starts[sizes == 4][:, None] + np.arange(4)]
+    edges = V2[np.roll(quads, -1, axis=1)] - V2[quads]
+    turn = np.degrees(np.arctan2(edges[..., 1], edges[..., 0])) - 30
+    assert np.abs((turn + 45) % 90 - 45).mean() < 12
+    with pytest.raises(tessa.InputError, match="one 3D direction per face"):
+        tessa.remesh_anisotropic(V, F, vertices=100, lp=6, field=np.zeros((3, 3)))
+    with pytest.raises(tessa.InputError, match="needs Lp-CVT"):
+        tessa.remesh_anisotropic(V, F, vertices=100, field=np.zeros((len(F), 3)))
+
+
 @pytest.mark.parametrize("lp", [0, 6])
 def test_too_few_vertices_are_raised_to_keep_the_torus(lp):
     V, F = torus(30, 10)

@@ -211,8 +211,9 @@ class RemeshOperator(jobs.JobOperator):
         column.prop(self, "seed")
         layout.prop(self, "new_object")
 
-    def engine_options(self):
-        """Keyword arguments of the engine beyond those all remeshers take."""
+    def engine_options(self, obj, mesh, triangle_polygons):
+        """Keyword arguments of the engine beyond those all remeshers take, read from the object's
+        mesh as remeshed (triangle_polygons: the polygon of each of its triangles)."""
         return {}
 
     def gather(self, context):
@@ -254,6 +255,7 @@ class RemeshOperator(jobs.JobOperator):
             auto_smooth = ((mesh.use_auto_smooth, mesh.auto_smooth_angle)
                            if hasattr(mesh, "use_auto_smooth") else None)
             has_shape_keys = not self.new_object and mesh.shape_keys is not None
+            engine_options = self.engine_options(obj, mesh, triangle_polygons)
         if len(weights) not in (0, len(V)):
             raise native.InputError("the vertex groups of '%s' do not match its %d vertices" % (obj.name, len(V)))
         vertex_layers += [Layer("vertex_group", name, "POINT", "FLOAT", 1) for name in group_names]
@@ -266,7 +268,7 @@ class RemeshOperator(jobs.JobOperator):
                        lloyd=self.lloyd, lbfgs=self.lbfgs, adaptivity=self.adaptivity,
                        feature_angle=self.feature_angle, seed=self.seed,
                        preserve_boundary=self.preserve_boundary, weights=density,
-                       sharp_edges=sharp if len(sharp) else None, **self.engine_options())
+                       sharp_edges=sharp if len(sharp) else None, **engine_options)
         return RemeshInputs(
             engine=self.engine, object_name=obj.name, new_object=self.new_object, V=V, F=F, options=options,
             vertex_layers=vertex_layers,

@@ -20,7 +20,9 @@ Presets set the anisotropy, feature angle and quad options together:
 """
 
 import bpy
+import numpy as np
 
+from .. import meshio, native
 from .remesh import RemeshOperator
 
 PRESETS = {
@@ -60,6 +62,10 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         description="0: the 6D lift. An even p from 2 to 8: Lp-CVT instead, cells aligned with a smooth field "
                     "of the principal directions and stretched as the lift of this anisotropy would; larger p "
                     "makes them more square (6 for quads)")
+    field_attribute: bpy.props.StringProperty(
+        name="Field",
+        description="With an Lp exponent: a vector attribute on the faces whose directions the cells and quads "
+                    "follow instead of the principal directions (a painted flow); empty: the curvature")
     quads: bpy.props.BoolProperty(
         name="Quads", default=False,
         description="Merge pairs of triangles into quads close to squares along the principal directions "
@@ -76,6 +82,10 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         column = layout.column()
         column.prop(self, "anisotropy")
         column.prop(self, "lp")
+        if context.active_object is not None and context.active_object.type == "MESH":
+            row = column.row()
+            row.active = self.lp > 0
+            row.prop_search(self, "field_attribute", context.active_object.data, "attributes")
         column.prop(self, "quads")
         row = column.row()
         row.active = self.quads
@@ -89,8 +99,15 @@ shape, topology, boundaries, creases, UV maps, colors, vertex groups and materia
         self.preset = "CUSTOM"
         return super().gather(context)
 
-    def engine_options(self):
-        return dict(anisotropy=self.anisotropy, lp=self.lp, quads=self.quads, quad_angle=self.quad_angle)
+    def engine_options(self, obj, mesh, triangle_polygons):
+        options = dict(anisotropy=self.anisotropy, lp=self.lp, quads=self.quads, quad_angle=self.quad_angle)
+        if self.field_attribute:
+            attribute = mesh.attributes.get(self.field_attribute)
+            if attribute is None or attribute.domain != "FACE" or attribute.data_type != "FLOAT_VECTOR":
+                raise native.InputError("'%s' has no vector attribute on its faces named '%s' (Field)"
+                                        % (obj.name, self.field_attribute))
+            options["field"] = meshio.read_attribute(mesh, self.field_attribute).astype(np.float64)[triangle_polygons]
+        return options
 
     def apply(self, context, inputs, result):
         super().apply(context, inputs, result)

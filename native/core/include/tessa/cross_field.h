@@ -27,4 +27,11 @@ struct CrossFieldOptions {
 Eigen::MatrixXd smooth_cross_field(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const CurvatureField& field,
                                    const CrossFieldOptions& options = {});
 
+// The same from per-face directions (m×3, e.g. painted by a user; zero rows: no preference) instead
+// of the principal directions: each vertex starts from the cross mean of its faces' directions in
+// its tangent plane (the field's normal), and the vertices whose faces give none take theirs from
+// the smoothing. Never NaN.
+Eigen::MatrixXd cross_field_of_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const CurvatureField& field,
+                                     const Eigen::MatrixXd& face_directions, const CrossFieldOptions& options = {});
+
 }  // namespace tessa

@@ -69,6 +69,9 @@ struct AnisotropicOptions : RemeshOptions {
   // to squares aligned with the field. Typical for quad-dominant output: 6 with anisotropy 0 (square
   // cells; stretched ones pair into fewer quads).
   int lp = 0;
+  // With lp: empty, or one direction per input face (m×3; zero rows: no preference) that the cells
+  // and quads follow instead of the principal directions, e.g. a user's painted flow.
+  Eigen::MatrixXd field;
   // Quad-dominant output: triangles paired into quads aligned with the principal directions.
   bool quads = false;
   QuadDominantOptions quad_options;

@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -55,6 +57,30 @@ Eigen::MatrixXd smooth_cross_field(const Eigen::MatrixXd& V, const Eigen::Matrix
   for (Eigen::Index v = 0; v < n; ++v)
     directions.row(v) = direction(v, cross[size_t(v)] == 0.0 ? 1.0 : cross[size_t(v)]).transpose();
   return directions;
+}
+
+Eigen::MatrixXd cross_field_of_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const CurvatureField& field,
+                                     const Eigen::MatrixXd& face_directions, const CrossFieldOptions& options) {
+  std::vector<std::complex<double>> sum(static_cast<size_t>(V.rows()), 0.0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      const std::complex<double> z(face_directions.row(f).dot(field.direction1.row(v)),
+                                   face_directions.row(f).dot(field.direction2.row(v)));
+      const double length = std::abs(z);
+      if (length > 0) sum[size_t(v)] += std::pow(z / length, 4);
+    }
+  CurvatureField anchored = field;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const std::complex<double> c = sum[size_t(v)];
+    anchored.anisotropy[v] = std::abs(c) > 1e-9 ? 1.0 : 0.0;
+    if (anchored.anisotropy[v] == 0) continue;
+    const double theta = std::arg(c) / 4;
+    const Eigen::RowVector3d d1 = std::cos(theta) * field.direction1.row(v) + std::sin(theta) * field.direction2.row(v);
+    anchored.direction1.row(v) = d1;
+    anchored.direction2.row(v) = Eigen::Vector3d(field.normal.row(v)).cross(Eigen::Vector3d(d1)).transpose();
+  }
+  return smooth_cross_field(V, F, anchored, options);
 }
 
 }  // namespace tessa

@@ -226,7 +226,14 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
     Extracted extracted;
     Eigen::MatrixXd directions;  // per vertex, the field the quads follow, its length the confidence
     if (options.lp) {
-      directions = smooth_cross_field(mesh.V, mesh.F, field);
+      if (options.field.rows() > 0) {
+        Eigen::MatrixXd face_directions(mesh.F.rows(), 3);
+        for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+          face_directions.row(f) = options.field.row(surface.cleaned.input_face[size_t(f)]);
+        directions = cross_field_of_faces(mesh.V, mesh.F, field, face_directions);
+      } else {
+        directions = smooth_cross_field(mesh.V, mesh.F, field);
+      }
       timer.end("curvature");
       const auto energy_of = [&](const Sizing& sizing) -> SeedEnergy<3> {
         return [metrics = lp_metrics(mesh, field, directions, sizing.density, options.anisotropy, options.lp),
@@ -283,6 +290,12 @@ RemeshResult remesh_anisotropic(const Mesh& input, const AnisotropicOptions& opt
   if (!(options.curvature_radius >= 0) || !std::isfinite(options.curvature_radius))
     throw InputError("curvature_radius must be >= 0");
   if (options.lp != 0) require_lp_exponent(options.lp);
+  if (options.field.size() != 0) {
+    if (options.lp == 0) throw InputError("a field needs Lp-CVT (lp): the 6D lift follows the curvature");
+    if (options.field.rows() != input.F.rows() || options.field.cols() != 3 || !options.field.allFinite())
+      throw InputError("the field must be finite, one 3D direction per face (" + std::to_string(input.F.rows()) +
+                       "×3), got " + std::to_string(options.field.rows()) + "×" + std::to_string(options.field.cols()));
+  }
   return remesh_stages::keeping_topology(input, options, [&](const AnisotropicOptions& attempt) {
     return remesh_anisotropic_once(input, attempt, progress);
   });
