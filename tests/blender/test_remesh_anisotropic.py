@@ -30,6 +30,16 @@ def remeshed(name, **options):
     return bpy.context.view_layer.objects.active
 
 
+def flat_grid(name, n):
+    """A mesh of (n − 1)² quads over [-1, 1]² at z = 0, and its vertex positions."""
+    u = np.linspace(-1, 1, n)
+    x, y = np.meshgrid(u, u)
+    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    index = np.arange(n * n).reshape(n, n)
+    grid = np.stack([index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1).reshape(-1, 4)
+    return V, meshio.new_mesh(name, V, grid)
+
+
 def polygon_sizes(obj):
     return meshio.polygon_corners(obj.data)[1]
 
@@ -78,12 +88,7 @@ def test_planar_uv_map_transfers_exactly_onto_quads():
     bt.open_sample("primitives.blend")
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
-    u = np.linspace(-1, 1, 21)
-    x, y = np.meshgrid(u, u)
-    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
-    index = np.arange(21 * 21).reshape(21, 21)
-    grid = np.stack([index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1).reshape(-1, 4)
-    mesh = meshio.new_mesh("Plane", V, grid)
+    V, mesh = flat_grid("Plane", 21)
     corner_vertex = np.empty(len(mesh.loops), dtype=np.int32)
     mesh.loops.foreach_get("vertex_index", corner_vertex)
     meshio.write_uv_map(mesh, "Planar", V[corner_vertex, :2])
@@ -134,14 +139,9 @@ def test_lp_quads_follow_a_face_attribute():
     bt.open_sample("primitives.blend")
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
-    u = np.linspace(-1, 1, 31)
-    x, y = np.meshgrid(u, u)
-    V = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
-    index = np.arange(31 * 31).reshape(31, 31)
-    grid = np.stack([index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1).reshape(-1, 4)
-    mesh = meshio.new_mesh("Flow", V, grid)
+    _, mesh = flat_grid("Flow", 31)
     flow = mesh.attributes.new("Flow", "FLOAT_VECTOR", "FACE")
-    flow.data.foreach_set("vector", np.tile([np.cos(np.pi / 6), np.sin(np.pi / 6), 0.0], len(grid)))
+    flow.data.foreach_set("vector", np.tile([np.cos(np.pi / 6), np.sin(np.pi / 6), 0.0], len(mesh.polygons)))
     plane = bpy.data.objects.new("Flow", mesh)
     bpy.context.scene.collection.objects.link(plane)
     with bt.operator_error("Anisotropic Remesh", "no vector attribute on its faces named 'Nope'"):
