@@ -5,9 +5,10 @@ after (right) with its wireframe over the shading, for the README and scripts/de
 
 The add-on is installed from ADDON.zip and enabled, as a user would; BLENDER_USER_SCRIPTS must name
 a scratch folder for that (scripts/demo.sh makes one), so that the user's Blender is left as it was.
-OUTPUT_DIR defaults to docs/images: remesh_spot.png (Spot, Keenan Crane's cow, to 5,000 vertices)
-and remesh_part.png (a machined block, to 4,000 vertices: its creases stay crisp). Workbench renders
-them headless; the wireframe is a Wireframe modifier on a copy of each object.
+OUTPUT_DIR defaults to docs/images: remesh_spot.png (Spot, Keenan Crane's cow, to 5,000 vertices),
+remesh_part.png (a machined block, to 4,000 vertices: its creases stay crisp) and
+remesh_spot_quads.png (Spot with the Quad-dominant preset of tessa.remesh_anisotropic: Lp-CVT).
+Workbench renders them headless; the wireframe is a Wireframe modifier on a copy of each object.
 """
 
 import dataclasses
@@ -32,11 +33,16 @@ class Demo:
     vertices: int
     image: str
     view: tuple  # direction from the objects to the camera
+    operator: str = "remesh_isotropic"
+    options: dict = dataclasses.field(default_factory=dict)
+    title: str = "Tessa remesh"
 
 
 DEMOS = (
     Demo("spot.blend", "Spot", 5000, "remesh_spot.png", (-0.45, 1.0, 0.4)),
     Demo("part.blend", "Part", 4000, "remesh_part.png", (0.35, -1.0, 0.9)),
+    Demo("spot.blend", "Spot", 3000, "remesh_spot_quads.png", (-0.45, 1.0, 0.4), "remesh_anisotropic",
+         dict(preset="QUAD_DOMINANT"), "Tessa quad-dominant (Lp-CVT)"),
 )
 
 
@@ -68,8 +74,9 @@ def run(demo):
     before = native.module().quality_report(V, F)
 
     start = time.perf_counter()
-    if bpy.ops.tessa.remesh_isotropic(vertices=demo.vertices, new_object=True) != {"FINISHED"}:
-        sys.exit("tessa.remesh_isotropic did not finish on %s" % demo.object_name)
+    operator = getattr(bpy.ops.tessa, demo.operator)
+    if operator(vertices=demo.vertices, new_object=True, **demo.options) != {"FINISHED"}:
+        sys.exit("tessa.%s did not finish on %s" % (demo.operator, demo.object_name))
     result = bpy.context.view_layer.objects.active
     print_report(result, time.perf_counter() - start)
     after = properties.report_of(result, "tessa_remesh")
@@ -83,12 +90,14 @@ def run(demo):
     for obj in (source, result):
         show_with_wireframe(obj, line_width)
     camera = frame(scene, (source, result), demo.view)
-    for obj, report, title in ((source, before, "input"), (result, after, "Tessa remesh")):
+    for obj, report, title in ((source, before, "input"), (result, after, demo.title)):
         points = world_points(obj)
         center = points.mean(axis=0)
         depth = (points - center) @ up
-        text = "%s: %s vertices\nQ mean %.2f, min angle %.1f°" % (
-            title, format(report["vertices"], ","), report["q_mean"], report["min_angle_deg"])
+        sizes = meshio.polygon_corners(obj.data)[1]
+        shape = ("%s quads, %s triangles" % (format(int((sizes == 4).sum()), ","), format(int((sizes == 3).sum()), ","))
+                 if (sizes == 4).any() else "Q mean %.2f, min angle %.1f°" % (report["q_mean"], report["min_angle_deg"]))
+        text = "%s: %s vertices\n%s" % (title, format(report["vertices"], ","), shape)
         size = min(0.026 * camera.data.ortho_scale, 0.065 * extent)  # each label as wide as its object
         label(text, Vector(center + up * (depth.min() - 0.06 * extent)), rotation, size)
     render(scene, OUTPUT_DIR / demo.image)
