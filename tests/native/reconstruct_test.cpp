@@ -61,6 +61,9 @@ Eigen::MatrixXd torus_samples(double R, double r, double spacing, unsigned seed 
   return P;
 }
 
+// The bounding-box diagonal of the torus of radii 1 and 0.4 around z.
+const double kTorusDiagonal = std::sqrt(2 * 2.8 * 2.8 + 0.8 * 0.8);
+
 double torus_distance(const Eigen::Vector3d& x, double R, double r) {
   return std::abs(std::hypot(std::hypot(x.x(), x.y()) - R, x.z()) - r);
 }
@@ -257,6 +260,47 @@ TEST(Reconstruct, NoisySphereIsSmoothedAndWatertight) {
   EXPECT_LT(max_deviation(r.mesh, [](const Eigen::Vector3d& x) { return sphere_distance(x, 1.0); }), 0.025);
 }
 
+// The torus of torus_samples(1, 0.4, spacing) as a scan: Gaussian noise of σ = 0.2% of its
+// bounding-box diagonal on every sample, and 5% more points uniform in its bounding box.
+Eigen::MatrixXd noisy_torus_scan(double spacing, unsigned seed) {
+  const Eigen::MatrixXd samples = torus_samples(1.0, 0.4, spacing);
+  std::mt19937 random(seed);
+  std::normal_distribution<double> noise(0.0, 0.002 * kTorusDiagonal);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Eigen::Index n = samples.rows(), stray = n / 20;
+  Eigen::MatrixXd P(n + stray, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) P(i, k) = samples(i, k) + noise(random);
+  for (Eigen::Index i = n; i < n + stray; ++i) P.row(i) << 1.4 * unit(random), 1.4 * unit(random), 0.4 * unit(random);
+  return P;
+}
+
+// Mesh to torus, in % of the diagonal.
+double torus_deviation_pct(const Mesh& mesh) {
+  return 100 * max_deviation(mesh, [](const Eigen::Vector3d& x) { return torus_distance(x, 1.0, 0.4); }) / kTorusDiagonal;
+}
+
+TEST(Reconstruct, NoiseOnCoarseSamplesIsSmoothed) {
+  // Noise of a tenth of the spacing: the estimate over 16 neighbours took it for curvature.
+  const ReconstructResult r = run(noisy_torus_scan(0.08, 1), ReconstructOptions());
+  EXPECT_GT(r.preprocessing.noise, PreprocessOptions().noise_threshold);
+  EXPECT_GT(r.preprocessing.smoothed_with, 0);
+  expect_closed_manifold(r, 1);
+  EXPECT_LT(torus_deviation_pct(r.mesh), 1.0);
+}
+
+TEST(Reconstruct, StrayPointsNearTheSurfaceDoNotBecomeSpikes) {
+  // Stray points within a spacing or two of the surface pass the outlier test; smoothing pulls them
+  // far more than the samples around them, and they are removed (before: up to 2% off the torus).
+  ReconstructOptions options;
+  options.preprocessing.smooth_neighbors = 16;
+  for (unsigned seed : {1u, 2u, 4u, 5u}) {
+    const ReconstructResult r = run(noisy_torus_scan(0.1, seed), options);
+    expect_closed_manifold(r, 1);
+    EXPECT_LT(torus_deviation_pct(r.mesh), 1.0) << "seed " << seed;
+  }
+}
+
 TEST(Reconstruct, CleanSamplesAreNotSmoothed) {
   const ReconstructResult r = run(sphere_samples(3000, 1.0), ReconstructOptions());
   EXPECT_LT(r.preprocessing.noise, PreprocessOptions().noise_threshold);
@@ -393,6 +437,19 @@ TEST(PointSetProcessing, OutlierRemovalIsCapped) {
   for (int i = 0; i < 100; ++i) with_far.row(1000 + i) << 100.0 + 10 * i, 0, 0;
   Progress progress;
   EXPECT_EQ(without_outliers(with_far, 16, 2.0, 5.0, progress).size(), 1100u - 55u);
+}
+
+TEST(PointSetProcessing, PointMovedFarMoreThanItsNeighboursIsDisplaced) {
+  const Eigen::MatrixXd before = sphere_samples(3000, 1.0);
+  // Every point moves by 0.05 (a neighbourhood moving as a whole is kept), the one at 100 by 0.2.
+  Eigen::MatrixXd after = 0.95 * before;
+  after.row(100) = 0.8 * before.row(100);
+  Progress progress;
+  const std::vector<int> kept = without_displaced_points(before, after, 16, 10.0, progress);
+  EXPECT_EQ(kept.size(), 2999u);
+  EXPECT_EQ(std::find(kept.begin(), kept.end(), 100), kept.end());
+  EXPECT_EQ(without_displaced_points(before, before, 16, 10.0, progress).size(), 3000u);
+  test::expect_input_error([&] { without_displaced_points(before, after.topRows(10), 16, 10.0, progress); }, "smoothing");
 }
 
 TEST(PointSetProcessing, JetSmoothingPullsNoiseTowardsTheSurface) {

@@ -33,10 +33,13 @@ struct PreprocessOptions {
   double outlier_ratio = 2.0;
   // Jet smoothing (Cazals & Pouget 2003, CGAL::jet_smooth_point_set): each point moves onto the
   // quadric fitted to its smooth_neighbors nearest points. -1: only when the point set is noisy
-  // (estimate_noise above noise_threshold), with automatic_smooth_neighbors; 0: off.
+  // (the relative estimate_noise over 8 neighbours above noise_threshold), with
+  // automatic_smooth_neighbors; 0: off. When outliers are removed too, the points that smoothing
+  // moved far more than the noise and than their neighbours (without_displaced_points), then those
+  // that stand out of the smoothed points, are removed after it.
   int smooth_neighbors = -1;
   int automatic_smooth_neighbors = 16;
-  double noise_threshold = 0.09;
+  double noise_threshold = 0.075;
   // Grid simplification (CGAL::grid_simplify_point_set): one point per cubic cell of this size, in
   // units of the bounding-box diagonal; 0: off.
   double grid_cell = 0;
@@ -56,7 +59,7 @@ struct PreprocessReport {
   long long input_points = 0;
   long long duplicates_removed = 0;
   long long outliers_removed = 0;
-  double noise = 0;          // estimate_noise of the points after outlier removal (0 when not measured)
+  double noise = 0;          // relative estimate_noise of the points after outlier removal (0 when not measured)
   int smoothed_with = 0;     // neighbours used by jet smoothing, 0 when not smoothed
   long long output_points = 0;
   bool normals_estimated = false;
@@ -76,11 +79,24 @@ PreprocessResult preprocess_points(const PointSet& points, const PreprocessOptio
 std::vector<int> without_duplicates(const Eigen::MatrixXd& P, double tolerance);
 std::vector<int> without_outliers(const Eigen::MatrixXd& P, int neighbors, double ratio, double max_percent,
                                   Progress& progress);
-// Median over points of the RMS distance of their `neighbors` nearest points to their least-squares
-// plane, relative to their mean distance to these neighbours: about 0.02 for clean samples of a smooth
-// surface, above 0.1 for visibly noisy scans.
-double estimate_noise(const Eigen::MatrixXd& P, int neighbors);
+// The noise of a point set: over points, the median RMS distance of their `neighbors` nearest points
+// to the quadric fitted to them, in absolute units and relative to their mean distance to these
+// neighbours. With 8 neighbours, the relative noise is about 0.02 for clean samples of a smooth
+// surface (up to 0.07 on coarse samples of curved parts), above 0.08 for visibly noisy scans.
+struct NoiseEstimate {
+  double relative = 0;
+  double absolute = 0;
+};
+NoiseEstimate estimate_noise(const Eigen::MatrixXd& P, int neighbors);
 Eigen::MatrixXd jet_smooth(const Eigen::MatrixXd& P, int neighbors, Progress& progress);
+// The points that smoothing (`before` → `after`, row for row) moved more than three noise levels
+// (estimate_noise(before, neighbors).absolute) and more than twice the median move of their
+// `neighbors` nearest points: stray points near the surface, which smoothing pulls towards the
+// surface their neighbours describe, while noisy surface points move by about the noise, and a
+// neighbourhood the quadric fits poorly (a crease, a thin part) moves together. The remaining rows,
+// ascending; at most max_percent % of the points are removed, those moved farthest first.
+std::vector<int> without_displaced_points(const Eigen::MatrixXd& before, const Eigen::MatrixXd& after, int neighbors,
+                                          double max_percent, Progress& progress);
 std::vector<int> grid_simplify(const Eigen::MatrixXd& P, double cell_size);
 // CVT resampling (after Chen, Zhang, Cao, Zhang, Wang, "Point cloud resampling using centroidal
 // Voronoi tessellation methods", CAD 2018): `count` points spread evenly over the sampled surface,

@@ -62,24 +62,13 @@ std::vector<int> without_outliers(const Eigen::MatrixXd& P, int neighbors, doubl
       const double height = std::abs(surface.residual(rows.row(i).transpose()));
       const double local = reconstruction::median(around);
       const double d = mean_distance[i];
-      auto ratio_of = [](double a, double b) { return b > 0 ? a / b : (a > 0 ? HUGE_VAL : 0.0); };
+      using reconstruction::ratio_of;
       score[i] = std::max({ratio_of(d, ratio * local), ratio_of(d, 1.5 * ratio * global),
                            ratio_of(height, std::max(kResidualSpreads * surface.rms, kResidualSpacings * local))});
     }
   });
-  std::vector<int> outliers;
-  for (int i = 0; i < n; ++i)
-    if (score[i] > 1) outliers.push_back(i);
-  std::stable_sort(outliers.begin(), outliers.end(), [&](int a, int b) { return score[a] > score[b]; });
-  outliers.resize(std::min(outliers.size(), size_t(std::floor(max_percent / 100.0 * n))));
-  std::vector<uint8_t> removed(n, 0);
-  for (int i : outliers) removed[i] = 1;
-  std::vector<int> subset;
-  subset.reserve(n - outliers.size());
-  for (int i = 0; i < n; ++i)
-    if (!removed[i]) subset.push_back(i);
   progress.report(1.0);
-  return subset;
+  return reconstruction::rows_scoring_at_most_one(score, max_percent);
 }
 
 }  // namespace tessa

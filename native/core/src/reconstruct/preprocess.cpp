@@ -5,6 +5,12 @@
 #include "tessa/point_set_processing.h"
 
 namespace tessa {
+namespace {
+
+// Few neighbours tell noise from curvature on coarse samples: the quadric fits their small patch.
+constexpr int kNoiseNeighbors = 8;
+
+}  // namespace
 
 PreprocessResult preprocess_points(const PointSet& input, const PreprocessOptions& options, Progress& progress) {
   validate_points(input);
@@ -39,35 +45,40 @@ PreprocessResult preprocess_points(const PointSet& input, const PreprocessOption
     int smooth = options.smooth_neighbors;
     if (smooth < 0) {
       reconstruction::ScopedTimer timer(report.seconds, "noise");
-      report.noise = estimate_noise(points.P, 16);
+      report.noise = estimate_noise(points.P, kNoiseNeighbors).relative;
       smooth = report.noise > options.noise_threshold ? options.automatic_smooth_neighbors : 0;
     }
+    Eigen::MatrixXd unsmoothed;
     if (smooth > 0 && points.P.rows() > smooth) {
       auto phase = progress.phase(0.25, 0.6);
       reconstruction::ScopedTimer timer(report.seconds, "smoothing");
+      unsmoothed = points.P;
       points.P = jet_smooth(points.P, smooth, progress);
       report.smoothed_with = smooth;
     }
-    if (smooth > 0 && options.outlier_percent > 0) {
-      // Smoothed surface points hug their neighbours' planes: stray points left now stand out.
+    if (report.smoothed_with > 0 && options.outlier_percent > 0) {
+      // Stray points near the surface betray themselves by how far smoothing pulls them; then the
+      // smoothed surface points hug their neighbours' quadrics, and stray points left stand out.
+      auto phase = progress.phase(0.6, 0.65);
       reconstruction::ScopedTimer timer(report.seconds, "outliers_after_smoothing");
-      const std::vector<int> subset = without_outliers(points.P, options.outlier_neighbors, options.outlier_ratio,
-                                                       options.outlier_percent, progress);
-      report.outliers_removed += points.P.rows() - Eigen::Index(subset.size());
-      keep(subset);
+      const Eigen::Index before = points.P.rows();
+      keep(without_displaced_points(unsmoothed, points.P, smooth, options.outlier_percent, progress));
+      keep(without_outliers(points.P, options.outlier_neighbors, options.outlier_ratio, options.outlier_percent,
+                            progress));
+      report.outliers_removed += before - points.P.rows();
     }
     if (options.grid_cell > 0) {
       reconstruction::ScopedTimer timer(report.seconds, "simplification");
       keep(grid_simplify(points.P, options.grid_cell * bounding_box_diagonal(points.P)));
     }
     if (options.resample_count > 0) {
-      auto phase = progress.phase(0.6, options.compute_normals ? 0.8 : 1.0);
+      auto phase = progress.phase(0.65, options.compute_normals ? 0.8 : 1.0);
       reconstruction::ScopedTimer timer(report.seconds, "resampling");
       points = resample_cvt(points, options.resample_count, options.resample_adaptivity,
                             options.resample_iterations, progress);
     }
     if (options.compute_normals && points.N.size() == 0 && points.P.rows() > options.normal_neighbors) {
-      auto phase = progress.phase(options.resample_count > 0 ? 0.8 : 0.6, 1.0);
+      auto phase = progress.phase(options.resample_count > 0 ? 0.8 : 0.65, 1.0);
       reconstruction::ScopedTimer timer(report.seconds, "normals");
       points.N = estimate_normals(points.P, options.normal_neighbors, true, progress);
       report.normals_estimated = true;
