@@ -90,11 +90,11 @@ struct NoiseEstimate {
 NoiseEstimate estimate_noise(const Eigen::MatrixXd& P, int neighbors);
 Eigen::MatrixXd jet_smooth(const Eigen::MatrixXd& P, int neighbors, Progress& progress);
 // The points that smoothing (`before` → `after`, row for row) moved more than three noise levels
-// (estimate_noise(before, neighbors).absolute) and more than twice the median move of their
-// `neighbors` nearest points: stray points near the surface, which smoothing pulls towards the
-// surface their neighbours describe, while noisy surface points move by about the noise, and a
-// neighbourhood the quadric fits poorly (a crease, a thin part) moves together. The remaining rows,
-// ascending; at most max_percent % of the points are removed, those moved farthest first.
+// (estimate_noise(before, neighbors).absolute, with the smoothing's neighbours) and more than twice
+// the median move of their 8 nearest points: stray points near the surface, which smoothing pulls
+// towards the surface their neighbours describe, while noisy surface points move by about the noise,
+// and points the quadrics fit poorly (a crease, a corner, a thin part) move together. The remaining
+// rows, ascending; at most max_percent % of the points are removed, those moved farthest first.
 std::vector<int> without_displaced_points(const Eigen::MatrixXd& before, const Eigen::MatrixXd& after, int neighbors,
                                           double max_percent, Progress& progress);
 std::vector<int> grid_simplify(const Eigen::MatrixXd& P, double cell_size);

@@ -13,9 +13,11 @@ namespace {
 
 // Gaussian noise along the normal exceeds three standard deviations at 0.3% of the points.
 constexpr double kNoiseLevels = 3.0;
-// Where the quadrics misfit the surface (creases, thin parts, coarse samples of curved parts), the
-// whole neighbourhood moves; a stray point moves alone.
+// Where the quadrics misfit the surface (creases, corners, thin parts, coarse samples of curved
+// parts), the nearest points move with the point; a stray point moves alone. Few neighbours, so that
+// those along a crease outvote the flat sides at a corner.
 constexpr double kNeighbourMoves = 2.0;
+constexpr int kComparedNeighbors = 8;
 
 }  // namespace
 
@@ -26,8 +28,8 @@ std::vector<int> without_displaced_points(const Eigen::MatrixXd& before, const E
   const int n = int(before.rows());
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
-  const int k = std::min(neighbors, n - 1);
-  if (k < 3 || max_percent <= 0) return all;
+  const int k = std::min(kComparedNeighbors, n - 1);
+  if (k < 3 || neighbors < 3 || max_percent <= 0) return all;
 
   const double noise = estimate_noise(before, neighbors).absolute;
   std::vector<double> moved(n);
