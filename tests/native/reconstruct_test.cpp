@@ -342,6 +342,19 @@ TEST(Reconstruct, DeterministicAcrossRunsAndThreadCounts) {
   EXPECT_EQ(one.mesh.V, two.mesh.V);
 }
 
+TEST(Reconstruct, PreprocessingIsDeterministicAcrossThreadCounts) {
+  const Eigen::MatrixXd P = noisy_torus_scan(0.08, 1);
+  ReconstructOptions options;
+  options.threads = 1;
+  const ReconstructResult one = run(P, options);
+  options.threads = 2;
+  const ReconstructResult two = run(P, options);
+  EXPECT_GT(one.preprocessing.smoothed_with, 0);
+  EXPECT_EQ(one.preprocessing.outliers_removed, two.preprocessing.outliers_removed);
+  EXPECT_EQ(one.points.P, two.points.P);
+  EXPECT_EQ(one.mesh.F, two.mesh.F);
+}
+
 TEST(Reconstruct, MethodNames) {
   for (ReconstructMethod m : {ReconstructMethod::cocone, ReconstructMethod::crust, ReconstructMethod::advancing_front,
                               ReconstructMethod::poisson})
