@@ -176,32 +176,6 @@ remesh_stages::Embedding normal_embedding(const remesh_stages::Surface& surface,
   return embedding;
 }
 
-// The seeds optimised in the embedding (on `energy_of`'s energy for the sizing; empty: the CVT's)
-// and the restricted Delaunay mesh of them, without the small pieces the dual may leave.
-template <int D>
-remesh_stages::Extracted optimised_dual(const remesh_stages::Surface& surface, const remesh_stages::Embedding& embedding,
-                                        const AnisotropicOptions& options,
-                                        const std::function<SeedEnergy<D>(const remesh_stages::Sizing&)>& energy_of,
-                                        remesh_stages::Seeds& seeds, RemeshResult& result,
-                                        remesh_stages::PhaseTimer& timer, Progress& progress) {
-  using namespace remesh_stages;
-  const Sizing sizing = plan_sizing(surface, embedding, options);
-  result.feature_vertices = sizing.features.points.rows();
-  timer.end("setup");
-  seeds = initial_seeds(surface, sizing, options.seed);
-  RestrictedVoronoiDiagram<D> rvd(typename RestrictedVoronoiDiagram<D>::Points(embedding.points), embedding.F,
-                                  embedded_density(embedding, sizing.density));
-  timer.end("sampling");
-  optimise_seeds<D>(rvd, surface, embedding, sizing, options, seeds, result, progress,
-                    energy_of ? energy_of(sizing) : SeedEnergy<D>());
-  timer.end("cvt");
-  Extracted extracted = extract_mesh<D>(rvd, surface, sizing, seeds, options, progress);
-  extracted.mesh.F = without_small_pieces(extracted.mesh.F, extracted.mesh.V.rows(), kSmallestPiece);
-  require_faces(extracted.mesh.F, seeds.points.rows());
-  timer.end("extraction");
-  return extracted;
-}
-
 RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions& options, Progress& progress) {
   using namespace remesh_stages;
   return with_threads(options.threads, [&] {
@@ -222,6 +196,7 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
                        : options.vertices > 0     ? std::sqrt(2.0 * area / (std::sqrt(3.0) * double(options.vertices)))
                                                   : options.edge_length / surface.scale;
     const CurvatureField field = curvature_field(mesh.V, mesh.F, curvature);
+    Sizing sizing;
     Seeds seeds;
     Extracted extracted;
     Eigen::MatrixXd directions;  // per vertex, the field the quads follow, its length the confidence
@@ -235,23 +210,25 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
         directions = smooth_cross_field(mesh.V, mesh.F, field);
       }
       timer.end("curvature");
-      const auto energy_of = [&](const Sizing& sizing) -> SeedEnergy<3> {
-        return [metrics = lp_metrics(mesh, field, directions, sizing.density, options.anisotropy, options.lp),
+      const auto energy_of = [&](const Sizing& planned) -> SeedEnergy<3> {
+        return [metrics = lp_metrics(mesh, field, directions, planned.density, options.anisotropy, options.lp),
                 p = options.lp](const RestrictedVoronoiDiagram<3>& rvd, Points3& gradient, Progress& pr) {
           LpEnergy e = lp_energy(rvd, metrics, p, pr);
           gradient = std::move(e.gradient);
           return e.energy;
         };
       };
-      extracted = optimised_dual<3>(surface, positions(surface), options, energy_of, seeds, result, timer, progress);
+      extracted = optimised_dual<3>(surface, positions(surface), options, energy_of, sizing, seeds, result, timer, progress);
     } else {
       directions = field.direction1.array().colwise() * field.anisotropy.array();
       // The unit frame's diagonal is 1: the strength is the lift's scale.
       const Embedding embedding =
           normal_embedding(surface, field, surface_features(surface, options, curvature.radius), options.anisotropy);
       timer.end("curvature");
-      extracted = optimised_dual<6>(surface, embedding, options, {}, seeds, result, timer, progress);
+      extracted = optimised_dual<6>(surface, embedding, options, {}, sizing, seeds, result, timer, progress);
     }
+    extracted.mesh.F = without_small_pieces(extracted.mesh.F, extracted.mesh.V.rows(), kSmallestPiece);
+    require_faces(extracted.mesh.F, seeds.points.rows());
     // The isotropic remesher's smoothing would undo the anisotropy; flips that follow the surface
     // keep it and turn the edges along the flatter direction. Quads are paired from the dual's own
     // triangles, which the flips would make less square.

@@ -20,18 +20,9 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
     PhaseTimer timer(result.seconds);
     const Surface surface(input, options);
     const Mesh& mesh = surface.mesh;
-    const Embedding embedding = positions(surface);
-    const Sizing sizing = plan_sizing(surface, embedding, options);
-    result.feature_vertices = sizing.features.points.rows();
-    timer.end("setup");
-
-    Seeds seeds = initial_seeds(surface, sizing, options.seed);
-    RestrictedVoronoiDiagram<3> rvd(Points3(mesh.V), mesh.F, sizing.density);
-    timer.end("sampling");
-    optimise_seeds<3>(rvd, surface, embedding, sizing, options, seeds, result, progress);
-    timer.end("cvt");
-    Extracted extracted = extract_mesh<3>(rvd, surface, sizing, seeds, options, progress);
-    timer.end("extraction");
+    Sizing sizing;
+    Seeds seeds;
+    Extracted extracted = optimised_dual<3>(surface, positions(surface), options, {}, sizing, seeds, result, timer, progress);
 
     Mesh& out = extracted.mesh;
     std::vector<int>& vertex_facet = extracted.vertex_facet;

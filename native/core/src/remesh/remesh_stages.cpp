@@ -469,6 +469,25 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
   return extracted;
 }
 
+template <int D>
+Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
+                         const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
+                         RemeshResult& result, PhaseTimer& timer, Progress& progress) {
+  sizing = plan_sizing(surface, embedding, options);
+  result.feature_vertices = sizing.features.points.rows();
+  timer.end("setup");
+  seeds = initial_seeds(surface, sizing, options.seed);
+  RestrictedVoronoiDiagram<D> rvd(typename RestrictedVoronoiDiagram<D>::Points(embedding.points), embedding.F,
+                                  embedded_density(embedding, sizing.density));
+  timer.end("sampling");
+  optimise_seeds<D>(rvd, surface, embedding, sizing, options, seeds, result, progress,
+                    energy_of ? energy_of(sizing) : SeedEnergy<D>());
+  timer.end("cvt");
+  Extracted extracted = extract_mesh<D>(rvd, surface, sizing, seeds, options, progress);
+  timer.end("extraction");
+  return extracted;
+}
+
 bool same_topology(const Topology& input, const Mesh& remeshed) {
   const Topology out = mesh_topology(remeshed.F, remeshed.V.rows());
   return out.components == input.components && out.boundary_loops == input.boundary_loops &&
@@ -490,5 +509,12 @@ template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Sur
                                    const RemeshOptions&, Progress&);
 template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&, const Seeds&,
                                    const RemeshOptions&, Progress&);
+
+template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&,
+                                     const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&, RemeshResult&,
+                                     PhaseTimer&, Progress&);
+template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&,
+                                     const std::function<SeedEnergy<6>(const Sizing&)>&, Sizing&, Seeds&, RemeshResult&,
+                                     PhaseTimer&, Progress&);
 
 }  // namespace tessa::remesh_stages

@@ -92,9 +92,9 @@ struct TooFewVertices : InputError {
 // (the closed ball property, Edelsbrunner & Shah, "Triangulating topological spaces", 1997). Runs
 // remesh(options) and, while the result's topology differs from the input's (remesh sets
 // topology_kept, comparing with the cleaned input) or there is no result for too few vertices,
-// again with twice the vertices: at most kMaxRefinements times, and no
-// further than twice the input's vertex count, where more seeds no longer resolve anything the
-// input has. Counts the doublings in the result.
+// again with twice the vertices: at most kMaxRefinements times, and no further than twice the
+// input's vertex count, where more seeds no longer resolve anything the input has. Counts the
+// doublings in the result.
 constexpr int kMaxRefinements = 3;
 template <class Options, class Remesh>
 RemeshResult keeping_topology(const Mesh& input, Options options, Remesh&& remesh) {
@@ -105,10 +105,10 @@ RemeshResult keeping_topology(const Mesh& input, Options options, Remesh&& remes
       RemeshResult result = remesh(options);
       result.refinements = refinement;
       vertices = std::max<long long>(vertices, result.mesh.V.rows());
-      if (result.topology_kept || last || 2 * vertices > 2 * input.V.rows()) return result;
+      if (result.topology_kept || last || vertices > input.V.rows()) return result;
     } catch (const TooFewVertices& e) {
       vertices = std::max(vertices, e.seeds);
-      if (last || 2 * vertices > 2 * input.V.rows()) throw;
+      if (last || vertices > input.V.rows()) throw;
     }
     options.vertices = 2 * vertices;
   }
@@ -185,6 +185,15 @@ template <int D>
 Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Sizing& sizing,
                        const Seeds& seeds, const RemeshOptions& options, Progress& progress);
 
+// The stages every remesher runs in its embedding, each timed: sizing ("setup"), initial seeds and
+// the restricted Voronoi diagram ("sampling"), Lloyd and L-BFGS on energy_of(sizing) (empty: the
+// CVT energy; "cvt") and the restricted Delaunay extraction ("extraction"). Fills `sizing` and
+// `seeds`.
+template <int D>
+Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
+                         const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
+                         RemeshResult& result, PhaseTimer& timer, Progress& progress);
+
 extern template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&,
                                        const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&,
                                        const SeedEnergy<3>&);
@@ -195,5 +204,11 @@ extern template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, co
                                           const Seeds&, const RemeshOptions&, Progress&);
 extern template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&,
                                           const Seeds&, const RemeshOptions&, Progress&);
+extern template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&,
+                                            const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&,
+                                            RemeshResult&, PhaseTimer&, Progress&);
+extern template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&,
+                                            const std::function<SeedEnergy<6>(const Sizing&)>&, Sizing&, Seeds&,
+                                            RemeshResult&, PhaseTimer&, Progress&);
 
 }  // namespace tessa::remesh_stages
