@@ -66,6 +66,41 @@ TEST(Remesh, TooFewVerticesForATorusAreRaisedUntilItKeepsItsHandle) {
   }
 }
 
+// A part set into a socket of another, like an eye in a head: the band's rim runs at 1/20 of the
+// socket's radius from the socket's edge, closer than an output edge, on another sheet.
+TEST(Remesh, ANestedPartKeepsItsRimNextToTheSocket) {
+  const Mesh socket = test::annulus(64, 8);  // radii 1 to 2
+  const Mesh band = test::grid(64, 8, true, false, [](double u, double v) {
+    const double a = 2 * M_PI * u, t = 1.2 * v;  // from the rim down a sphere of radius 0.95
+    return Eigen::Vector3d(0.95 * std::cos(t) * std::cos(a), 0.95 * std::cos(t) * std::sin(a), -0.95 * std::sin(t));
+  });
+  const Mesh input = test::disjoint_union({socket, band});
+  for (const long long vertices : {600, 1200, 2400}) {
+    const RemeshResult result = remesh(input, vertices);
+    const QualityReport q = test::quality_of(result.mesh);
+    EXPECT_TRUE(result.topology_kept) << vertices;
+    EXPECT_EQ(result.refinements, 0) << vertices;
+    EXPECT_EQ(q.components, 2) << vertices;
+    EXPECT_EQ(q.boundary_loops, 4) << vertices;
+    EXPECT_EQ(q.genus, 0) << vertices;
+  }
+}
+
+// Two spheres sharing one vertex: the input's faces meet there in two fans, and the remeshed
+// spheres come apart, which is the topology to keep.
+TEST(Remesh, SpheresTouchingAtAVertexComeApart) {
+  const Mesh sphere = test::icosphere(3);
+  const Eigen::Vector3d touching = sphere.V.row(0);  // -touching is a vertex too
+  const Mesh input = test::disjoint_union({sphere, test::translated(sphere, 2 * touching)});
+  const RemeshResult result = remesh(input, 1200);
+  const QualityReport q = test::quality_of(result.mesh);
+  EXPECT_TRUE(result.topology_kept);
+  EXPECT_EQ(result.refinements, 0);
+  EXPECT_EQ(q.components, 2);
+  EXPECT_EQ(q.boundary_loops, 0);
+  EXPECT_EQ(q.genus, 0);
+}
+
 TEST(Remesh, SquareKeepsItsBoundaryAndCorners) {
   const Mesh square = test::unit_square_grid(40);
   const RemeshResult result = remesh(square, 600);
@@ -183,6 +218,21 @@ TEST(Features, SeedsOnAStraightCreaseAreEquallySpaced) {
   EXPECT_EQ(seeds.points.rows(), 8 + 4 * 11 + 8 * 3);
   for (const auto& [a, b] : seeds.edges)
     EXPECT_NEAR((seeds.points.row(a) - seeds.points.row(b)).norm(), 0.25, 1e-9);
+}
+
+// Suzanne's eyes are parts of their own whose rims sit in the head's sockets and touch the head at
+// two vertices: each eye keeps its open rim at every resolution.
+TEST(Remesh, SuzanneKeepsHerEyesApartAndOpen) {
+  TESSA_SHARED_MESH_OR_SKIP(path, "suzanne.obj");
+  const Mesh input = read_mesh(path);
+  for (const long long vertices : {1000, 2000, 4000, 10000}) {
+    const RemeshResult result = remesh(input, vertices);
+    const QualityReport q = test::quality_of(result.mesh);
+    EXPECT_TRUE(result.topology_kept) << vertices;
+    EXPECT_EQ(q.components, 3) << vertices;
+    EXPECT_EQ(q.boundary_loops, 4) << vertices;
+    EXPECT_EQ(q.genus, 0) << vertices;
+  }
 }
 
 TEST(Remesh, SharedMeshesKeepTheirTopology) {

@@ -5,6 +5,7 @@
 
 #include "tessa/errors.h"
 #include "tessa/io.h"
+#include "tessa/mesh_repair.h"
 #include "tessa/topology.h"
 #include "test_support.h"
 
@@ -104,6 +105,20 @@ TEST(Topology, Disc) {
   EXPECT_EQ(t.boundary_loops, 1);
   EXPECT_EQ(euler(m, t), 1);
   EXPECT_EQ(t.genus, 0);
+}
+
+// A loop with one vertex that belongs on the boundary has no edge to keep: all of it is a gap.
+TEST(MeshRepair, ALoopWithOneAnchorIsFilledWhole) {
+  const Mesh disc = test::unit_square_grid(4);  // 16 boundary edges
+  const Eigen::MatrixXi F = fill_boundary_gaps(
+      disc.V, disc.F, [](int, int) { return false; }, [](int v) { return v == 0; });
+  EXPECT_EQ(F.rows(), disc.F.rows() + 14);
+  const Topology t = mesh_topology(F, disc.V.rows());
+  EXPECT_EQ(t.boundary_loops, 0);
+  EXPECT_EQ(t.nonmanifold_edges, 0);
+  EXPECT_EQ(t.genus, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    EXPECT_TRUE(F(f, 0) != F(f, 1) && F(f, 1) != F(f, 2) && F(f, 2) != F(f, 0)) << f;
 }
 
 TEST(Topology, Annulus) {

@@ -20,6 +20,9 @@ struct FeatureCurves {
   std::vector<char> closed;              // chain k is a loop (first vertex not repeated)
   std::vector<char> boundary;            // chain k runs along a boundary of the surface
   std::vector<int> corners;              // vertices that stay fixed
+  // Chain k's sheet: its faces' class when faces sharing a manifold edge are joined. Curves on
+  // different sheets (a part nested in a socket of another) keep their seeds however close they run.
+  std::vector<int> sheet;
 };
 
 struct FeatureOptions {

@@ -16,8 +16,8 @@ Eigen::MatrixXi remove_nonmanifold_faces(const Eigen::MatrixXi& F);
 // Fills the gaps in the boundary: along each boundary loop, every run of edges for which
 // `keep(a, b)` is false, between two vertices for which `anchor(v)` holds (vertices that belong on
 // the boundary), is closed by ear clipping (each ear the one with the best triangle), so that only
-// the edges the caller wants as boundary stay open. A loop without anchors is filled entirely. No
-// edge is created twice.
+// the edges the caller wants as boundary stay open. A loop with fewer than two anchors is filled
+// entirely. No edge is created twice.
 Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                    const std::function<bool(int a, int b)>& keep,
                                    const std::function<bool(int v)>& anchor);

@@ -20,6 +20,9 @@ struct RestrictedDelaunay {
   std::vector<int> seed;      // per output vertex, the seed it stands for
   Eigen::MatrixXd centroid;   // per output vertex, the centroid of its piece of the restricted cell
   Eigen::VectorXd area;       // per output vertex, the area of that piece
+  // Per seed, the output vertex that stands for the seed itself: its piece on its facet (see
+  // seed_facets), else its first piece; -1 for a seed without a vertex.
+  std::vector<int> vertex_of_seed;
 };
 
 struct RestrictedDelaunayOptions {
@@ -31,6 +34,10 @@ struct RestrictedDelaunayOptions {
   // How the facets join, when the diagram's own triangles do not say it: an embedding that gives a
   // vertex one point per side of a crease splits its triangles there. Empty: the diagram's.
   Eigen::MatrixXi facet_triangles;
+  // Per seed, the facet it lies on (-1 or past the end: unknown). A cell in pieces on two sheets (a
+  // seed on the rim of a part set into another, like an eye in its socket) is then stood for by the
+  // piece around the seed rather than by a piece on the other sheet.
+  std::vector<int> seed_facets;
 };
 
 // For D > 3 (an embedded surface), the first three coordinates are the positions: folds, centroids

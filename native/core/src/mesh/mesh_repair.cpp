@@ -82,7 +82,8 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
     std::vector<size_t> anchors;
     for (size_t k = 0; k < n; ++k)
       if (anchor(loop[k])) anchors.push_back(k);
-    if (anchors.empty()) {
+    // A kept edge joins two anchors, so a loop with fewer has none to keep.
+    if (anchors.size() < 2) {
       fill(loop);
       continue;
     }

@@ -1,6 +1,7 @@
 #include "tessa/features.h"
 
 #include "tessa/nearest_neighbors.h"
+#include "tessa/union_find.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace tessa {
@@ -156,6 +158,35 @@ Eigen::Vector3d walk(const Eigen::MatrixXd& V, const FeatureGraph& g, int v, int
   return V.row(current);
 }
 
+// Per edge, one face on it; per face, its sheet (faces joined across edges that have two faces).
+struct Sheets {
+  std::unordered_map<uint64_t, int> face_of_edge;
+  std::vector<int> of_face;
+};
+
+Sheets mesh_sheets(const Eigen::MatrixXi& F) {
+  Sheets sheets;
+  std::unordered_map<uint64_t, int> faces_on_edge;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t e = edge_key(F(f, k), F(f, (k + 1) % 3));
+      sheets.face_of_edge.emplace(e, int(f));
+      ++faces_on_edge[e];
+    }
+  UnionFind joined(size_t(F.rows()));
+  std::unordered_map<uint64_t, int> first_face;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t e = edge_key(F(f, k), F(f, (k + 1) % 3));
+      if (faces_on_edge[e] != 2) continue;
+      const auto [it, first] = first_face.emplace(e, int(f));
+      if (!first) joined.unite(it->second, int(f));
+    }
+  sheets.of_face.resize(size_t(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) sheets.of_face[size_t(f)] = joined.find(int(f));
+  return sheets;
+}
+
 }  // namespace
 
 FeatureCurves detect_features(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixX2i& sharp_edges,
@@ -207,6 +238,7 @@ FeatureCurves detect_features(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
   }
 
   // Chains from corner to corner, then the loops without corners.
+  const Sheets sheets = mesh_sheets(F);
   std::unordered_set<uint64_t> visited;
   auto follow = [&](int start, int next) {
     std::vector<int> chain{start};
@@ -223,6 +255,8 @@ FeatureCurves detect_features(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F
     const bool closed = current == start && !corner[start];
     if (!closed) chain.push_back(current);
     curves.boundary.push_back(g.boundary_edges.count(edge_key(chain[0], chain.size() > 1 ? chain[1] : current)) > 0);
+    const auto face = sheets.face_of_edge.find(edge_key(chain[0], chain.size() > 1 ? chain[1] : current));
+    curves.sheet.push_back(face != sheets.face_of_edge.end() ? sheets.of_face[size_t(face->second)] : -1);
     curves.chains.push_back(std::move(chain));
     curves.closed.push_back(closed);
   };
@@ -292,6 +326,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
   std::vector<Eigen::Vector3d> points;
   std::vector<double> spacing;                // target spacing at each seed
   std::vector<std::vector<int>> chain_seeds;  // per chain, its seeds in order
+  std::vector<int> sheet;                     // per seed, its chain's sheet (-1: a corner, any sheet)
   std::map<int, int> seed_of_corner;
   FeatureSeeds out;
   out.points.resize(0, 3);
@@ -356,12 +391,16 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
                                                                  curve.arc.begin()));
       spacing.resize(points.size(), edge_length);
       spacing.back() = edge_length / size_density[k];
+      sheet.resize(points.size(), -1);
+      sheet.back() = c < curves.sheet.size() ? curves.sheet[c] : -1;
       ids.push_back(int(points.size()) - 1);
     }
     if (!closed) ids.push_back(corner_seed(chain.back()));
     chain_seeds.push_back(std::move(ids));
   }
   spacing.resize(points.size(), edge_length);
+  sheet.resize(points.size(), -1);
+  auto same_sheet = [&](size_t a, size_t b) { return sheet[a] < 0 || sheet[b] < 0 || sheet[a] == sheet[b]; };
   for (const auto& [v, seed] : seed_of_corner)
     spacing[seed] = edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
 
@@ -390,7 +429,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
       const int found = index.nearest(all.row(Eigen::Index(k)).data(), 32, near.data(), near_d2.data());
       bool crowded = false;
       for (int q = 0; q < found && !crowded; ++q)
-        crowded = int(near[q]) != k && accepted[near[q]] && near_d2[q] < limit * limit;
+        crowded = int(near[q]) != k && accepted[near[q]] && near_d2[q] < limit * limit && same_sheet(size_t(k), near[q]);
       accepted[k] = !crowded;
     }
     // A seed off the boundary next to another curve's edge (a noisy crease running into a
@@ -407,7 +446,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
     for (size_t k = 0; k < points.size(); ++k) {
       if (!accepted[k] || on_boundary[k]) continue;
       for (const auto& [a, b] : segments) {
-        if (a == int(k) || b == int(k)) continue;
+        if (a == int(k) || b == int(k) || !same_sheet(k, size_t(a))) continue;
         const Eigen::Vector3d pa = points[a], pb = points[b], p = points[k];
         const double span2 = (pb - pa).squaredNorm();
         if (span2 == 0) continue;

@@ -209,6 +209,18 @@ typename RestrictedVoronoiDiagram<D>::Points lift_seeds(const Surface& surface, 
   return P;
 }
 
+// The topology a remeshed surface can have: sheets that touch at single vertices come apart, as
+// the restricted Delaunay triangulation separates them. Non-manifold edges stay, for the caller to
+// refuse.
+Topology separated_topology(const Mesh& mesh) {
+  const Topology joined = mesh_topology(mesh.F, mesh.V.rows());
+  if (joined.nonmanifold_vertices == 0 || joined.nonmanifold_edges > 0) return joined;
+  Eigen::MatrixXd V = mesh.V;
+  Eigen::MatrixXi F = mesh.F;
+  split_nonmanifold_vertices(V, F);
+  return mesh_topology(F, V.rows());
+}
+
 }  // namespace
 
 Surface::Surface(const Mesh& input_mesh, const RemeshOptions& options)
@@ -226,7 +238,7 @@ Surface::Surface(const Mesh& input_mesh, const RemeshOptions& options)
       center(0.5 * (cleaned.mesh.V.colwise().minCoeff() + cleaned.mesh.V.colwise().maxCoeff())),
       scale(bounding_box_diagonal(cleaned.mesh.V)),
       mesh{(cleaned.mesh.V.rowwise() - center) / scale, cleaned.mesh.F, cleaned.mesh.weights},
-      topology(mesh_topology(mesh.F, mesh.V.rows())),
+      topology(separated_topology(mesh)),
       projection(mesh.V, mesh.F) {
   if (topology.nonmanifold_edges > 0)
     throw InputError("the mesh has " + std::to_string(topology.nonmanifold_edges) +
@@ -321,6 +333,10 @@ Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed)
   seeds.points.bottomRows(target - seeds.fixed_count) =
       sample_surface(mesh, sizing.facet_area, face_weight, target - seeds.fixed_count, seed, sampled_facets);
   seeds.facet.assign(size_t(target), -1);
+  // A seed on a feature lies on its own facet, not on a sheet that passes close by.
+  tbb::parallel_for(Eigen::Index(0), seeds.fixed_count, [&](Eigen::Index i) {
+    seeds.facet[size_t(i)] = surface.projection(seeds.points.row(i).transpose(), -1).facet;
+  });
   std::copy(sampled_facets.begin(), sampled_facets.end(), seeds.facet.begin() + seeds.fixed_count);
   seeds.fixed.assign(size_t(target), 0);
   std::fill(seeds.fixed.begin(), seeds.fixed.begin() + seeds.fixed_count, 1);
@@ -402,6 +418,8 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
   rdt_options.whole = seeds.fixed;
   rdt_options.whole.resize(size_t(rvd.seeds().rows()), 1);
   rdt_options.facet_triangles = surface.mesh.F;  // the embedding may split vertices
+  // Feature seeds stay where the curves put them, where a nearby sheet can take most of their cell.
+  rdt_options.seed_facets.assign(seeds.facet.begin(), seeds.facet.begin() + seeds.fixed_count);
   const RestrictedDelaunay rdt = restricted_delaunay_triangulation<D>(rvd, rdt_options, progress);
   Extracted extracted;
   Mesh& out = extracted.mesh;
@@ -414,7 +432,7 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
     const int s = rdt.seed[v];
     if (s >= count) continue;
     // A seed's extra pieces (multinerve) get vertices at their own centroids.
-    const bool first = vertex_of_seed[s] < 0;
+    const bool first = rdt.vertex_of_seed[size_t(s)] == int(v);
     vertex_of_rdt[v] = int(points.size());
     points.push_back(first ? Eigen::RowVector3d(seeds.points.row(s))
                            : Eigen::RowVector3d(

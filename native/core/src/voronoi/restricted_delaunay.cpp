@@ -166,10 +166,15 @@ RestrictedDelaunay restricted_delaunay_triangulation(const RestrictedVoronoiDiag
     rdt.area[v] = areas[v];
     rdt.centroid.row(v) = (areas[v] > 0 ? Eigen::Vector3d(centroids[v] / areas[v]) : centroids[v]).transpose();
   }
-  std::vector<int> main_vertex_of_seed(size_t(seeds), -1);
-  for (size_t v = rdt.seed.size(); v-- > 0;) main_vertex_of_seed[rdt.seed[v]] = int(v);
+  rdt.vertex_of_seed.assign(size_t(seeds), -1);
+  for (size_t v = rdt.seed.size(); v-- > 0;) rdt.vertex_of_seed[rdt.seed[v]] = int(v);
+  std::vector<int> main_vertex_of_seed = rdt.vertex_of_seed;  // its largest piece
   for (size_t v = 0; v < rdt.seed.size(); ++v)
     if (areas[v] > areas[main_vertex_of_seed[rdt.seed[v]]]) main_vertex_of_seed[rdt.seed[v]] = int(v);
+  for (size_t s = 0; s < options.seed_facets.size() && s < size_t(seeds); ++s) {
+    const int p = options.seed_facets[s] >= 0 ? find_piece(int(s), options.seed_facets[s]) : -1;
+    if (p >= 0 && vertex_of_piece[p] >= 0) rdt.vertex_of_seed[s] = vertex_of_piece[p];
+  }
 
   // Each Voronoi vertex is seen from its three cells: keep each triangle once, rotated so that its
   // smallest vertex comes first, in the orientation in which it was first seen.
