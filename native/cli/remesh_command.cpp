@@ -15,6 +15,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
     double anisotropy = 0;
     int lp = 0;
     bool quads = false;
+    std::string field;
   };
   auto args = std::make_shared<Arguments>();
   command->add_option("IN", args->input, "Input mesh (.obj, .off, .ply)")->required()->check(CLI::ExistingFile);
@@ -36,9 +37,13 @@ void add_remesh_command(CLI::App& app, Context& context) {
       ->add_option("--anisotropy", args->anisotropy,
                    "Anisotropic remeshing in the 6D normal embedding with this strength (typically 0.02 to 0.1; 0: isotropic)")
       ->default_val(0.0)->check(CLI::Range(0.0, 1.0))->excludes(smoothing);
-  command->add_option("--lp", args->lp,
-                      "Lp-CVT with this even exponent (2 to 8; 6 for quads) instead of the 6D embedding (with --anisotropy)")
-      ->default_val(0)->needs(anisotropy);
+  auto* lp = command->add_option("--lp", args->lp,
+                                 "Lp-CVT with this even exponent (2 to 8; 6 for quads) instead of the 6D embedding (with --anisotropy)")
+                ->default_val(0)->needs(anisotropy);
+  command->add_option("--field", args->field,
+                      "Directions for Lp-CVT to follow instead of the curvature: a .xyz or .txt file, one line 'x y z' "
+                      "per triangle of IN (0 0 0: no preference; with --lp)")
+      ->check(CLI::ExistingFile)->needs(lp);
   command->add_flag("--quads", args->quads, "Quad-dominant output: pairs of triangles merged into quads along the curvature (with --anisotropy)")
       ->needs(anisotropy);
   command->add_option("--seed", args->options.seed, "Random seed of the initial sampling")->default_val(1);
@@ -58,6 +63,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
         anisotropic.anisotropy = args->anisotropy;
         anisotropic.lp = args->lp;
         anisotropic.quads = args->quads;
+        if (!args->field.empty()) anisotropic.field = read_points(args->field).P;
         result = remesh_anisotropic(input, anisotropic, context.progress);
       } else {
         result = remesh_isotropic(input, args->options, context.progress);

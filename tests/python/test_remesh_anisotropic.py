@@ -135,7 +135,19 @@ def test_cli_anisotropy_and_quads(tmp_path):
     assert run.returncode == 0, run.stderr
     lp = json.loads(run.stdout)
     assert lp["genus"] == 1 and lp["nonmanifold_edges"] == 0 and lp["quad_area_pct"] > report["quad_area_pct"]
-    for bad in (["--quads"], ["--lp", "6"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"]):
+    field = tmp_path / "field.xyz"
+    np.savetxt(field, np.tile([0.0, 0.0, 1.0], (len(F), 1)))
+    run = cli("remesh", source, tmp_path / "field.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--field", field)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["genus"] == 1
+    run = cli("remesh", source, tmp_path / "curvature.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "field.obj").read_text() != (tmp_path / "curvature.obj").read_text()
+    np.savetxt(field, np.ones((len(F) - 1, 3)))
+    run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--field", field)
+    assert run.returncode == 1 and "one 3D direction per face" in run.stderr, run.stderr
+    for bad in (["--quads"], ["--lp", "6"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"],
+                ["--anisotropy", "0.05", "--field", field]):
         run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, *bad)
         assert run.returncode == 2, (bad, run.stderr)
     run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, "--anisotropy", 0.05, "--lp", 5)
