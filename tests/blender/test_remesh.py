@@ -188,6 +188,19 @@ def test_planar_uv_map_transfers_exactly():
     assert error < 1e-6, error
 
 
+def test_suzanne_keeps_her_eyes_apart_and_open():
+    # The eyes are parts of their own, set into the head's sockets and touching it at two vertices.
+    for vertices in (1000, 2000, 6000):
+        empty_scene()
+        bpy.ops.mesh.primitive_monkey_add()
+        monkey = bpy.context.object
+        reference = _tessa.quality_report(*triangles_of(monkey))
+        assert (reference["components"], reference["boundary_loops"]) == (3, 4), reference
+        report = _tessa.quality_report(*triangles_of(remeshed(monkey.name, vertices=vertices)))
+        for key in ("genus", "boundary_loops", "components", "nonmanifold_edges"):
+            assert report[key] == reference[key], (vertices, key, report[key], reference[key])
+
+
 def test_uv_sphere_seam_is_not_bridged():
     empty_scene()
     bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16)
