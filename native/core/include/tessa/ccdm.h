@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tessa/progress.h"
+#include "tessa/triangle_connectivity.h"
 
 namespace tessa {
 
@@ -30,18 +31,12 @@ void centroidal_delaunay_smoothing(Eigen::MatrixXd& V, Eigen::MatrixXi& F, const
                                    const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project,
                                    const Eigen::VectorXd& density, const CcdmOptions& options, Progress& progress);
 
-// Removes the last triangles with an angle below `min_angle_deg` where local operations can: flips
-// that raise the smaller angle of the two faces, moves of their free vertices towards the apexes of
-// equilateral triangles over the opposite edges, and, for faces whose corners are all fixed, a split
-// of their longest unlocked edge (the new vertex is free; `fixed` grows with V). Returns the number
-// of such triangles left.
-int improve_small_angles(Eigen::MatrixXd& V, Eigen::MatrixXi& F, std::vector<char>& fixed,
-                         const std::function<bool(int a, int b)>& locked,
-                         const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project, double min_angle_deg,
-                         int rounds);
-
 // Flips edges so that each (a, b) in `edges` that is missing becomes an edge, where a single flip of
 // the edge crossing it does it. Returns how many are still missing.
 int recover_edges(const Eigen::MatrixXd& V, Eigen::MatrixXi& F, const std::vector<std::pair<int, int>>& edges);
+
+// Whether flipping half-edge h of `mesh` keeps the surface: both new faces non-degenerate, facing
+// like the old ones, and bent against each other by at most the angle of `cos_max_dihedral`.
+bool flip_keeps_surface(const Eigen::MatrixXd& V, const TriangleConnectivity& mesh, int h, double cos_max_dihedral);
 
 }  // namespace tessa

@@ -26,19 +26,6 @@ Eigen::Vector3d normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   return (b - a).cross(c - a);
 }
 
-// Whether flipping h keeps the surface: both new faces non-degenerate, facing like the old ones,
-// and not folded against each other.
-bool flip_keeps_surface(const Eigen::MatrixXd& V, const TriangleConnectivity& mesh, int h, double cos_max_dihedral) {
-  const int g = mesh.opposite(h);
-  const Eigen::Vector3d a = point(V, mesh.vertex(h)), b = point(V, mesh.target(h));
-  const Eigen::Vector3d c = point(V, mesh.vertex(TriangleConnectivity::prev(h)));
-  const Eigen::Vector3d d = point(V, mesh.vertex(TriangleConnectivity::prev(g)));
-  const Eigen::Vector3d old_normal = normal(a, b, c).normalized() + normal(b, a, d).normalized();
-  const Eigen::Vector3d n1 = normal(c, a, d), n2 = normal(d, b, c);
-  if (n1.norm() == 0 || n2.norm() == 0) return false;
-  return n1.dot(old_normal) > 0 && n2.dot(old_normal) > 0 && n1.normalized().dot(n2.normalized()) >= cos_max_dihedral;
-}
-
 int delaunay_flips(const Eigen::MatrixXd& V, TriangleConnectivity& mesh, const std::function<bool(int, int)>& locked,
                    double cos_max_dihedral) {
   int total = 0;
@@ -63,114 +50,17 @@ int delaunay_flips(const Eigen::MatrixXd& V, TriangleConnectivity& mesh, const s
   return total;
 }
 
-double smallest_angle(const Eigen::MatrixXd& V, int a, int b, int c) {
-  const Eigen::Vector3d p = point(V, a), q = point(V, b), r = point(V, c);
-  return std::min({angle_at(p, q, r), angle_at(q, r, p), angle_at(r, p, q)});
-}
-
-// Vertex → its faces, rebuilt after each change of connectivity.
-std::vector<std::vector<int>> faces_of_vertices(const Eigen::MatrixXi& F, Eigen::Index vertices) {
-  std::vector<std::vector<int>> faces(static_cast<size_t>(vertices));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) faces[F(f, k)].push_back(int(f));
-  return faces;
-}
-
 }  // namespace
 
-int improve_small_angles(Eigen::MatrixXd& V, Eigen::MatrixXi& F, std::vector<char>& fixed,
-                         const std::function<bool(int a, int b)>& locked,
-                         const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project, double min_angle_deg,
-                         int rounds) {
-  const double limit = min_angle_deg * kPi / 180.0;
-  const double cos_flat = std::cos(25.0 * kPi / 180.0), cos_bent = std::cos(60.0 * kPi / 180.0);
-  auto face_angle = [&](const Eigen::MatrixXd& P, const Eigen::MatrixXi& T, int f) {
-    return smallest_angle(P, T(f, 0), T(f, 1), T(f, 2));
-  };
-  auto count_bad = [&] {
-    int bad = 0;
-    for (Eigen::Index f = 0; f < F.rows(); ++f) bad += face_angle(V, F, int(f)) < limit;
-    return bad;
-  };
-  for (int round = 0; round < rounds && count_bad() > 0; ++round) {
-    // Flips that raise the smaller angle of the pair.
-    {
-      TriangleConnectivity mesh(F);
-      for (int h = 0; h < 3 * mesh.faces(); ++h) {
-        const int g = mesh.opposite(h);
-        if (g < h) continue;
-        const int a = mesh.vertex(h), b = mesh.target(h);
-        if (locked(a, b)) continue;
-        const int c = mesh.vertex(TriangleConnectivity::prev(h)), d = mesh.vertex(TriangleConnectivity::prev(g));
-        const double before = std::min(smallest_angle(V, a, b, c), smallest_angle(V, b, a, d));
-        if (before >= limit) continue;
-        const double after = std::min(smallest_angle(V, c, a, d), smallest_angle(V, d, b, c));
-        // The worse the pair, the more bending its flip may cause.
-        const double cos_allowed = before < 0.5 * limit ? cos_bent : cos_flat;
-        if (after <= before || !mesh.can_flip(h) || !flip_keeps_surface(V, mesh, h, cos_allowed)) continue;
-        mesh.flip(h);
-      }
-      F = mesh.F();
-    }
-    // Moves of the free corners of bad faces, kept when the smallest angle around them grows.
-    auto around = faces_of_vertices(F, V.rows());
-    std::vector<char> tried(size_t(V.rows()), 0);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      if (face_angle(V, F, int(f)) >= limit) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int v = F(f, k);
-        if (fixed[v] || tried[v]) continue;
-        tried[v] = 1;
-        const Eigen::Vector3d p = point(V, v);
-        // Candidate targets: the mean of the equilateral apexes over the opposite edges, the apex
-        // over the opposite edge of the worst face alone, and the centroid of the one-ring.
-        Eigen::Vector3d apexes = Eigen::Vector3d::Zero(), worst_apex = p, ring = Eigen::Vector3d::Zero();
-        Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();
-        double current = kPi;
-        for (int t : around[v]) {
-          int j = 0;
-          while (F(t, j) != v) ++j;
-          const Eigen::Vector3d a = point(V, F(t, (j + 1) % 3)), b = point(V, F(t, (j + 2) % 3));
-          const Eigen::Vector3d mid = 0.5 * (a + b), along = (b - a).normalized();
-          Eigen::Vector3d up = p - mid;
-          up -= up.dot(along) * along;
-          if (up.norm() > 0) up.normalize();
-          const Eigen::Vector3d apex = mid + 0.5 * std::sqrt(3.0) * (b - a).norm() * up;
-          apexes += apex;
-          ring += 0.5 * (a + b);
-          normal_sum += normal(p, a, b);
-          const double angle = face_angle(V, F, t);
-          if (angle < current) current = angle, worst_apex = apex;
-        }
-        const double count = double(around[v].size());
-        const Eigen::Vector3d n = normal_sum.normalized();
-        Eigen::Vector3d best_position = p;
-        double best = current;
-        for (const Eigen::Vector3d& target : {Eigen::Vector3d(apexes / count), worst_apex, Eigen::Vector3d(ring / count)}) {
-          Eigen::Vector3d step = target - p;
-          step -= step.dot(n) * n;
-          for (const double fraction : {1.0, 0.5, 0.25}) {
-            const Eigen::Vector3d q = project(v, p + fraction * step);
-            double smallest = kPi;
-            bool folded = false;
-            for (int t : around[v]) {
-              Eigen::Vector3d corners[3];
-              for (int k2 = 0; k2 < 3; ++k2) corners[k2] = F(t, k2) == v ? q : point(V, F(t, k2));
-              smallest = std::min({smallest, angle_at(corners[0], corners[1], corners[2]),
-                                   angle_at(corners[1], corners[2], corners[0]), angle_at(corners[2], corners[0], corners[1])});
-              const Eigen::Vector3d before = normal(point(V, F(t, 0)), point(V, F(t, 1)), point(V, F(t, 2)));
-              const Eigen::Vector3d after = normal(corners[0], corners[1], corners[2]);
-              folded = folded || after.dot(before) <= kCosMaxTilt * before.norm() * after.norm();
-            }
-            if (!folded && smallest > best) best = smallest, best_position = q;
-          }
-        }
-        project(v, best_position);  // leaves the vertex's facet hint where it ends up
-        V.row(v) = best_position.transpose();
-      }
-    }
-  }
-  return count_bad();
+bool flip_keeps_surface(const Eigen::MatrixXd& V, const TriangleConnectivity& mesh, int h, double cos_max_dihedral) {
+  const int g = mesh.opposite(h);
+  const Eigen::Vector3d a = point(V, mesh.vertex(h)), b = point(V, mesh.target(h));
+  const Eigen::Vector3d c = point(V, mesh.vertex(TriangleConnectivity::prev(h)));
+  const Eigen::Vector3d d = point(V, mesh.vertex(TriangleConnectivity::prev(g)));
+  const Eigen::Vector3d old_normal = normal(a, b, c).normalized() + normal(b, a, d).normalized();
+  const Eigen::Vector3d n1 = normal(c, a, d), n2 = normal(d, b, c);
+  if (n1.norm() == 0 || n2.norm() == 0) return false;
+  return n1.dot(old_normal) > 0 && n2.dot(old_normal) > 0 && n1.normalized().dot(n2.normalized()) >= cos_max_dihedral;
 }
 
 int recover_edges(const Eigen::MatrixXd& V, Eigen::MatrixXi& F, const std::vector<std::pair<int, int>>& edges) {

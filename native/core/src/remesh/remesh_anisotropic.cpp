@@ -4,12 +4,12 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "remesh_stages.h"
-#include "tessa/ccdm.h"
 #include "tessa/cross_field.h"
 #include "tessa/curvature.h"
 #include "tessa/errors.h"
@@ -18,6 +18,7 @@
 #include "tessa/mesh_cleaning.h"
 #include "tessa/parallel.h"
 #include "tessa/remesh.h"
+#include "tessa/small_angle_repair.h"
 
 namespace tessa {
 namespace {
@@ -245,8 +246,14 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
     // Stretched triangles are the aim, flat ones are not: the few the dual leaves nearly flat are
     // mended by the isotropic remesher's local operations, which leave every other one alone.
     std::vector<char> fixed = fixed_vertices(extracted, seeds);
-    improve_small_angles(extracted.mesh.V, extracted.mesh.F, fixed, [&](int a, int b) { return extracted.is_locked(a, b); },
-                         vertex_projection(surface, extracted), kFlatAngle, 3);
+    SmallAngleOptions repair;
+    repair.min_angle_deg = kFlatAngle;
+    repair.min_quality = 0;
+    repair.rounds = 3;
+    // A bound from the edge length would stop most flips of long flat triangles.
+    repair.max_distance = std::numeric_limits<double>::infinity();
+    repair_small_angles(extracted.mesh.V, extracted.mesh.F, fixed, [&](int a, int b) { return extracted.is_locked(a, b); },
+                        vertex_projection(surface, extracted), repair, progress);
     Mesh out = clean_mesh(extracted.mesh).mesh;
     if (options.quads) {
       result.polygons = pair_triangles(out.V, out.F, cross_field(surface, directions, out.V), options.quad_options);

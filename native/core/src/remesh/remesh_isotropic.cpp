@@ -2,16 +2,33 @@
 
 #include <tbb/parallel_for.h>
 
+#include <functional>
+#include <vector>
+
 #include "remesh_stages.h"
 #include "tessa/ccdm.h"
 #include "tessa/mesh_cleaning.h"
 #include "tessa/parallel.h"
+#include "tessa/small_angle_repair.h"
 
 namespace tessa {
 namespace {
 
-// Triangles with a smaller angle are worked on after smoothing.
-constexpr double kTargetMinAngle = 30.0;
+// The repair of the last small angles may move the surface by this fraction of an edge.
+constexpr double kRepairDistance = 0.05;
+
+// The fixed vertices on a feature edge of F. The others stand for seeds of curves the extraction
+// could not keep (pieces shorter than an edge): they hold nothing in place.
+std::vector<char> pinned_to_features(const Eigen::MatrixXi& F, const std::vector<char>& fixed,
+                                     const std::function<bool(int, int)>& locked) {
+  std::vector<char> pinned(fixed.size(), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (fixed[a] && fixed[b] && locked(a, b)) pinned[a] = pinned[b] = 1;
+    }
+  return pinned;
+}
 
 RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& options, Progress& progress) {
   using namespace remesh_stages;
@@ -41,11 +58,15 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
       ccdm.iterations = options.smoothing;
       auto phase = progress.phase(0.95, 1.0);
       centroidal_delaunay_smoothing(out.V, out.F, fixed_vertex, locked, project_vertex, vertex_density, ccdm, progress);
-      improve_small_angles(out.V, out.F, fixed_vertex, locked, project_vertex, kTargetMinAngle, 5);
+      timer.end("smoothing");
+      SmallAngleOptions repair;
+      repair.max_distance = kRepairDistance * sizing.edge_length;
+      std::vector<char> pinned = pinned_to_features(out.F, fixed_vertex, locked);
+      repair_small_angles(out.V, out.F, pinned, locked, project_vertex, repair, progress);
     }
     result.mesh = surface.to_input_frame(clean_mesh(out).mesh);
     result.topology_kept = same_topology(surface.topology, result.mesh);
-    timer.end("smoothing");
+    timer.end(options.smoothing > 0 ? "repair" : "smoothing");
     progress.report(1.0);
     return result;
   });
