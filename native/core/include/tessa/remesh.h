@@ -7,7 +7,8 @@
 // the output keeps them exactly; corners stay where they are. A few iterations of constrained
 // centroidal Delaunay mesh optimisation (Chen, Cao, Wang, "Isotropic surface remeshing using
 // constrained centroidal Delaunay mesh", CGF 2012) then remove the last obtuse triangles left at the
-// junctions of the Voronoi pattern.
+// junctions of the Voronoi pattern, and local flips, collapses, moves and splits (small_angle_repair.h)
+// the last triangles with an angle below 30° or a quality below 0.5, where the creases leave room.
 #pragma once
 
 #include <string>
