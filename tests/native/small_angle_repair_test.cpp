@@ -64,6 +64,7 @@ TEST(SmallAngleRepair, FixedVertexOfHighValenceLosesItsSmallAngles) {
   Eigen::MatrixXi F = disc.F;
   std::vector<char> fixed(size_t(V.rows()), 0);
   fixed[0] = 1;
+  for (int v = 17; v < 33; ++v) fixed[v] = 1;  // the boundary circle
   ASSERT_LT(min_angle_deg(V, F), 23.0);
   Progress progress;
   const SmallAngleResult result = repair_small_angles(V, F, fixed, nothing_locked, onto_plane, {}, progress);
@@ -75,7 +76,7 @@ TEST(SmallAngleRepair, FixedVertexOfHighValenceLosesItsSmallAngles) {
   EXPECT_EQ(boundary_loops(F).size(), 1u);
   EXPECT_TRUE(V.row(0).isZero()) << "the fixed centre moved";
   EXPECT_TRUE((F.array() == 0).any()) << "the fixed centre was collapsed away";
-  // The boundary stays as it was.
+  // The fixed boundary stays as it was.
   for (int v = 17; v < 33; ++v) EXPECT_TRUE(V.row(v) == disc.V.row(v)) << v;
   EXPECT_EQ(boundary_loops(F).front().size(), 16u);
 }

@@ -368,7 +368,7 @@ int Repair::moves(const std::vector<int>& bad, Progress& progress) {
     progress.check();
     for (int k = 0; k < 3; ++k) {
       const int v = F_(f, k);
-      if (pinned(v) || tried[v]) continue;
+      if (fixed_[v] || tried[v]) continue;  // free boundary vertices move too, as in the smoothing
       tried[v] = 1;
       const Eigen::Vector3d before = point(V_, v);
       move_to_best_ring(v);
