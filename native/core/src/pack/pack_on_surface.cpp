@@ -26,6 +26,7 @@
 #include "tessa/pack.h"
 #include "tessa/parallel.h"
 #include "tessa/restricted_voronoi.h"
+#include "star_fit.h"
 #include "tile_footprint.h"
 
 namespace tessa {
@@ -38,6 +39,12 @@ constexpr int kOutlineSites = 32;      // sites on each tile's outline
 constexpr int kSearchEvaluations = 60; // scale evaluations of one tile's pattern search
 // Principal directions of a field this anisotropic or more align tiles (curvature.h's measure).
 constexpr double kAligningAnisotropy = 0.2;
+// Compaction: how far a tile may move in one growth step (times its largest size), the scale
+// (times the largest) above which room counts as unbounded, and the holes tried for insertion.
+constexpr double kCompactionReach = 0.5;
+constexpr double kUnboundedScale = 4;
+constexpr size_t kInsertionCandidates = 200;
+constexpr int kCompactionSweeps = 6;
 
 // A placed tile: its anchor on the surface (where the footprint's centroid lies), the surface
 // normal there, the direction of its local X axis, and its scale.
@@ -257,6 +264,105 @@ class SurfacePacker {
     if (insert(trial, tiles[worst].fitted * 1.01, max_scale, 1, tiles[worst].source) == 1) tiles = std::move(trial);
   }
 
+  // Grows every tile against its neighbours' placed outlines, one after another (so that each sees
+  // the others' latest placement): it moves, turns and grows, within max_scale, to where its exact
+  // largest scale among them (star_fit.h) is largest. A tile's outline lies in its tangent plane,
+  // so when it keeps clear of the projections of its neighbours' outlines on that plane it keeps
+  // clear of them in space; each change is checked so at the tile's new place, hence every pair is
+  // apart as seen by the one of the two that changed last. First, each tile shrinks to what its
+  // neighbours leave it, then `sweeps` growth sweeps follow, each one with insertions of new tiles
+  // into the largest holes (without a count: `insert_kinds`).
+  void compact(std::vector<Tile>& tiles, double min_scale, double max_scale, int sweeps, bool insert_kinds) {
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      progress_.check();
+      const double exact = exact_scale(tiles, t, tiles[t], tiles[t].source, tiles[t].scale, Move{});
+      tiles[t].scale = std::min(tiles[t].scale, exact);
+    }
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      for (size_t t = 0; t < tiles.size(); ++t) {
+        progress_.check();
+        grow(tiles, t, max_scale);
+      }
+      if (insert_kinds) insert_exact(tiles, min_scale, max_scale);
+    }
+  }
+
+  // Moves tile t where its exact scale among its neighbours is largest, when its checked scale
+  // there is no smaller than its own.
+  void grow(std::vector<Tile>& tiles, size_t t, double max_scale) {
+    Tile& tile = tiles[t];
+    const double reach = kCompactionReach * footprints_[size_t(tile.source)].radius * max_scale;
+    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, t, tile, tile.source, max_scale, reach);
+    const std::vector<Eigen::Vector2d>& star = footprints_[size_t(tile.source)].star;
+    const auto scale_of = [&](const Move& move) {
+      if (move.offset.norm() > reach) return 0.0;
+      return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
+    };
+    const double here = scale_of(Move{});
+    const Move move = search(tile.source, tile, scale_of);
+    if (!(move.scale > here * (1 + 1e-9))) return;
+    Tile moved = tile;
+    place(moved, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
+          true);
+    const double checked = exact_scale(tiles, t, moved, moved.source, max_scale, Move{});
+    if (std::min(checked, max_scale) < tile.scale || checked <= here) return;
+    moved.scale = std::min(checked, max_scale);
+    moved.fitted = checked;
+    tile = moved;
+  }
+
+  // Inserts tiles at the surface samples farthest from every placed outline, of the kind that
+  // covers most there, where one fits at min_scale among the placed tiles (checked exactly).
+  void insert_exact(std::vector<Tile>& tiles, double min_scale, double max_scale) {
+    if (tiles.empty()) return;
+    Points outlines(Eigen::Index(tiles.size()) * kOutlineSites, 3);
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      const std::vector<Eigen::Vector3d> points = outline_points(tiles[t], footprints_[size_t(tiles[t].source)].outline_samples(kOutlineSites));
+      for (int k = 0; k < kOutlineSites; ++k) outlines.row(Eigen::Index(t) * kOutlineSites + k) = points[size_t(k)].transpose();
+    }
+    std::vector<std::pair<double, Eigen::Index>> far;
+    {
+      const PointIndex<3> index(outlines);
+      for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
+        uint32_t nearest;
+        double squared;
+        index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
+        far.emplace_back(-squared, s);
+      }
+    }
+    std::sort(far.begin(), far.end());
+    const double least = std::pow(0.5 * min_scale * smallest_radius(), 2);
+    for (size_t c = 0; c < far.size() && c < kInsertionCandidates && -far[c].first >= least; ++c) {
+      progress_.check();
+      Tile start;
+      place(start, samples_.row(far[c].second).transpose(), random_.uniform() * 2 * M_PI);
+      Tile best;
+      double best_area = 0;
+      for (int kind = 0; kind < int(footprints_.size()); ++kind) {
+        start.source = kind;
+        const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
+        const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, tiles.size(), start, kind, max_scale, reach);
+        const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
+        const Move move = search(kind, start, [&](const Move& m) {
+          if (m.offset.norm() > reach) return 0.0;
+          return std::min(star_scale(star, m.offset, m.turn, obstacles), kUnboundedScale * max_scale);
+        });
+        if (move.scale < min_scale) continue;
+        Tile tile = start;
+        place(tile, start.anchor + move.offset.x() * start.axis + move.offset.y() * start.normal.cross(start.axis),
+              move.turn, true);
+        const double checked = std::min(exact_scale(tiles, tiles.size(), tile, kind, max_scale, Move{}), max_scale);
+        const double area = checked * checked * footprints_[size_t(kind)].area;
+        if (checked < min_scale || area <= best_area) continue;
+        tile.scale = checked;
+        tile.fitted = checked;
+        best = tile;
+        best_area = area;
+      }
+      if (best_area > 0) tiles.push_back(best);
+    }
+  }
+
   PackResult result(const std::vector<Tile>& tiles, double unit) const {
     PackResult result;
     for (const Tile& t : tiles) result.instances.push_back(instance(t));
@@ -373,10 +479,16 @@ class SurfacePacker {
   }
 
   // Pattern search over the offset and, for a tile the direction field does not align, the turn,
-  // from where the tile is, for the largest scale.
+  // from where the tile is, for the largest scale among the chart's points.
   Move best_move(int source, const Tile& tile, const std::vector<Eigen::Vector2d>& points) const {
+    return search(source, tile, [&](const Move& move) { return scale_at(source, move, points); });
+  }
+
+  // Pattern search for the move with the largest `scale_of(move)` from where the tile is.
+  template <typename ScaleOf>
+  Move search(int source, const Tile& tile, const ScaleOf& scale_of) const {
     Move best;
-    best.scale = scale_at(source, best, points);
+    best.scale = scale_of(best);
     const double size = footprints_[size_t(source)].radius * std::max(best.scale, options_.min_scale * 0.25);
     double step = 0.2 * size, turn_step = 0.2;
     const bool turns = !tile.aligned;
@@ -388,13 +500,61 @@ class SurfacePacker {
           {best.offset, best.turn + turn_step, 0},                {best.offset, best.turn - turn_step, 0}};
       for (int c = 0; c < (turns ? 6 : 4); ++c) {
         Move candidate = candidates[c];
-        candidate.scale = scale_at(source, candidate, points);
+        candidate.scale = scale_of(candidate);
         ++evaluations;
         if (candidate.scale > best.scale * (1 + 1e-9)) best = candidate, improved = true;
       }
       if (!improved) step *= 0.5, turn_step *= 0.5;
     }
     return best;
+  }
+
+  // The footprint points placed on the tile's tangent plane.
+  std::vector<Eigen::Vector3d> outline_points(const Tile& tile, const std::vector<Eigen::Vector2d>& points) const {
+    const Eigen::Vector3d side = tile.normal.cross(tile.axis);
+    std::vector<Eigen::Vector3d> placed;
+    for (const Eigen::Vector2d& p : points) placed.push_back(tile.anchor + tile.scale * (p.x() * tile.axis + p.y() * side));
+    return placed;
+  }
+
+  // The outlines of the tiles other than `self` that a tile of kind `source` at `at`, up to scale
+  // `cap` and moved by up to `reach`, might meet (by their bounding spheres), and the surface's
+  // boundary edges, projected on its tangent plane and grown by the gap (half of it at the
+  // boundary).
+  std::vector<Obstacle> neighbour_obstacles(const std::vector<Tile>& tiles, size_t self, const Tile& at, int source,
+                                            double cap, double reach) const {
+    const double own = footprints_[size_t(source)].bound * cap + reach + options_.gap;
+    std::vector<Obstacle> neighbours, boundary;
+    for (size_t j = 0; j < tiles.size(); ++j) {
+      if (j == self) continue;
+      const double extent = own + footprints_[size_t(tiles[j].source)].bound * tiles[j].scale;
+      if ((tiles[j].anchor - at.anchor).squaredNorm() >= extent * extent) continue;
+      Obstacle o;
+      o.points = chart(at, outline_points(tiles[j], footprints_[size_t(tiles[j].source)].outline));
+      neighbours.push_back(std::move(o));
+    }
+    for (const auto& [a, b] : boundary_edges_) {
+      const Eigen::Vector3d p = base_.V.row(a), q = base_.V.row(b);
+      if (std::min((p - at.anchor).norm(), (q - at.anchor).norm()) >= own + (q - p).norm()) continue;
+      Obstacle o;
+      o.points = chart(at, {p, q});
+      o.closed = false;
+      boundary.push_back(std::move(o));
+    }
+    if (options_.gap > 0) {
+      neighbours = grown(neighbours, options_.gap);
+      boundary = grown(boundary, 0.5 * options_.gap);
+    }
+    neighbours.insert(neighbours.end(), boundary.begin(), boundary.end());
+    return neighbours;
+  }
+
+  // The exact largest scale of a tile of kind `source` placed as `at` and moved by `move`, among
+  // the tiles other than `self` (up to `cap`: farther tiles are left out).
+  double exact_scale(const std::vector<Tile>& tiles, size_t self, const Tile& at, int source, double cap,
+                     const Move& move) const {
+    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, self, at, source, cap, move.offset.norm());
+    return star_scale(footprints_[size_t(source)].star, move.offset, move.turn, obstacles);
   }
 
   std::vector<Eigen::Vector3d> sites_of(const Tile& tile) const {
@@ -540,9 +700,17 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
       for (const Tile& t : placed) tightest = std::min(tightest, t.fitted);
       unit = std::min(unit, tightest / options.min_scale);
       for (Tile& t : placed) t.scale = std::min(t.fitted, options.max_scale * unit);
+      packer.compact(placed, options.min_scale * unit, options.max_scale * unit, kCompactionSweeps, false);
+      double smallest = std::numeric_limits<double>::infinity();
+      for (const Tile& t : placed) smallest = std::min(smallest, t.scale);
+      unit = std::min(unit, smallest / options.min_scale);
+      for (Tile& t : placed) t.scale = std::min(t.scale, options.max_scale * unit);
     } else {
       packer.replace_or_remove(placed, options.min_scale, options.max_scale, placed.size());
       for (Tile& t : placed) t.scale = std::min(t.fitted, options.max_scale);
+      packer.compact(placed, options.min_scale, options.max_scale, kCompactionSweeps, true);
+      placed.erase(std::remove_if(placed.begin(), placed.end(), [&](const Tile& t) { return t.scale < options.min_scale; }),
+                   placed.end());
     }
     if (placed.empty() || !(unit > 0))
       throw InputError("no tile fits on the surface" +

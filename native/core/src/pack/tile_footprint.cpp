@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "star_fit.h"
 #include "tessa/errors.h"
 
 namespace tessa::pack {
@@ -104,6 +105,9 @@ TileFootprint tile_footprint(const Mesh& tile, const char* what) {
     footprint.outline.push_back(p - footprint.centroid);
     footprint.radius = std::max(footprint.radius, footprint.outline.back().norm());
   }
+  footprint.star = star_polygon(footprint.outline);
+  for (Eigen::Index v = 0; v < tile.V.rows(); ++v)
+    footprint.bound = std::max(footprint.bound, (tile.V.row(v) - Eigen::RowVector3d(footprint.centroid.x(), footprint.centroid.y(), 0)).norm());
   // Over a bin's sector, the farthest outline points are vertices inside it or crossings of its
   // two bounding rays (the distance along an edge piece is convex).
   footprint.envelope.assign(kEnvelopeBins, 0.0);

@@ -1,0 +1,128 @@
+#include "star_fit.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_2.h>
+#include <clipper.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tessa::pack {
+namespace {
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Where the ray from the origin along d leaves the star-shaped polygon, in units of |d|.
+double ray_exit(const std::vector<Eigen::Vector2d>& star, const Eigen::Vector2d& d) {
+  double reach = 0;
+  for (size_t k = 0; k < star.size(); ++k) {
+    const Eigen::Vector2d& a = star[k];
+    const Eigen::Vector2d e = star[(k + 1) % star.size()] - a;
+    const double denominator = cross(d, e);
+    if (denominator == 0) continue;
+    const double t = cross(a, e) / denominator, w = cross(a, d) / denominator;
+    if (w >= 0 && w <= 1) reach = std::max(reach, t);
+  }
+  return reach;
+}
+
+// Distance from p to the segment ab.
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d e = b - a;
+  const double length = e.squaredNorm();
+  const double t = length > 0 ? std::clamp((p - a).dot(e) / length, 0.0, 1.0) : 0.0;
+  return (a + t * e - p).norm();
+}
+
+// Crossing-number test of p against a closed polyline (either orientation).
+bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (size_t k = 0, j = polygon.size() - 1; k < polygon.size(); j = k++) {
+    const Eigen::Vector2d &a = polygon[k], &b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+      in = !in;
+  }
+  return in;
+}
+
+}  // namespace
+
+double star_scale(const std::vector<Eigen::Vector2d>& star, const Eigen::Vector2d& centre, double turn,
+                  const std::vector<Obstacle>& obstacles) {
+  const double c = std::cos(turn), s = std::sin(turn);
+  std::vector<Eigen::Vector2d> corners;
+  double radius = 0;
+  for (const Eigen::Vector2d& v : star) {
+    corners.emplace_back(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+    radius = std::max(radius, v.norm());
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const Obstacle& obstacle : obstacles) {
+    const std::vector<Eigen::Vector2d>& points = obstacle.points;
+    if (points.empty()) continue;
+    if (obstacle.closed && points.size() > 2 && inside(points, centre)) return 0;
+    for (const Eigen::Vector2d& q : points) {
+      const Eigen::Vector2d d = q - centre;
+      const double distance = d.norm();
+      if (distance >= best * radius) continue;  // the polygon reaches no farther than its radius
+      const double exit = ray_exit(star, Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y()));
+      if (exit > 0) best = std::min(best, 1 / exit);
+    }
+    const size_t edges = obstacle.closed ? points.size() : points.size() - 1;
+    for (size_t k = 0; k < edges; ++k) {
+      const Eigen::Vector2d& a = points[k];
+      const Eigen::Vector2d& b = points[(k + 1) % points.size()];
+      if (segment_distance(centre, a, b) >= best * radius) continue;
+      const Eigen::Vector2d e = b - a, from = a - centre;
+      for (const Eigen::Vector2d& u : corners) {
+        const double denominator = cross(u, e);
+        if (denominator == 0) continue;
+        const double t = cross(from, e) / denominator, w = cross(from, u) / denominator;
+        if (t >= 0 && w >= 0 && w <= 1) best = std::min(best, t);
+      }
+    }
+  }
+  return best;
+}
+
+std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clearance) {
+  double extent = clearance;
+  for (const Obstacle& o : obstacles)
+    for (const Eigen::Vector2d& p : o.points) extent = std::max(extent, p.cwiseAbs().maxCoeff() + clearance);
+  // Clipper works on integers: map the extent to ±2^40.
+  const double to_int = double(1LL << 40) / extent;
+  std::vector<Obstacle> out;
+  for (const Obstacle& o : obstacles) {
+    ClipperLib::Path path;
+    for (const Eigen::Vector2d& p : o.points)
+      path.emplace_back(ClipperLib::cInt(std::llround(p.x() * to_int)), ClipperLib::cInt(std::llround(p.y() * to_int)));
+    if (o.closed && !ClipperLib::Orientation(path)) ClipperLib::ReversePath(path);
+    ClipperLib::ClipperOffset offset;
+    offset.AddPath(path, ClipperLib::jtSquare, o.closed ? ClipperLib::etClosedPolygon : ClipperLib::etOpenSquare);
+    ClipperLib::Paths result;
+    // One integer unit more, for the rounding of the coordinates.
+    offset.Execute(result, clearance * to_int + 1);
+    for (const ClipperLib::Path& r : result) {
+      Obstacle g;
+      for (const ClipperLib::IntPoint& p : r) g.points.emplace_back(double(p.X) / to_int, double(p.Y) / to_int);
+      out.push_back(std::move(g));
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> star_polygon(const std::vector<Eigen::Vector2d>& outline) {
+  bool star = true;
+  for (size_t k = 0; k < outline.size() && star; ++k) star = cross(outline[k], outline[(k + 1) % outline.size()]) > 0;
+  if (star) return outline;
+  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
+  std::vector<Point> points, hull;
+  for (const Eigen::Vector2d& p : outline) points.emplace_back(p.x(), p.y());
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  std::vector<Eigen::Vector2d> out;
+  for (const Point& p : hull) out.emplace_back(p.x(), p.y());
+  return out;
+}
+
+}  // namespace tessa::pack

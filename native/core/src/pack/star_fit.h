@@ -1,0 +1,37 @@
+// The largest scale of a star-shaped polygon among obstacle outlines in the plane, exactly: the
+// compaction step of surface packing, where each tile grows against its neighbours' placed
+// outlines rather than against its Voronoi region (the "growth" of Hu, Chen, Pan, Yu, Grinspun,
+// Wang, "Surface mosaic synthesis with irregular tiles", TVCG 2016, done on the tiles themselves).
+//
+// A polygon star-shaped about a point c grows monotonically when scaled about c, so the first
+// scale at which it meets a polyline that does not enclose c is the smallest of two kinds of
+// contact: one of its corners reaching an edge of the polyline along the corner's ray from c, or a
+// vertex of the polyline reached by the polygon's boundary along the ray from c to that vertex.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace tessa::pack {
+
+// A polyline obstacle: closed (an outline, whose inside is forbidden too) or open.
+struct Obstacle {
+  std::vector<Eigen::Vector2d> points;
+  bool closed = true;
+};
+
+// The largest s such that the polygon centre + s·R(turn)·star meets no obstacle, where `star`
+// (counter-clockwise) is star-shaped about the origin; 0 when the centre lies on or inside a
+// closed obstacle, infinity when nothing bounds it.
+double star_scale(const std::vector<Eigen::Vector2d>& star, const Eigen::Vector2d& centre, double turn,
+                  const std::vector<Obstacle>& obstacles);
+
+// The obstacles grown by `clearance` > 0 (Clipper's offset with square joins, whose outline
+// contains every point within `clearance` of the obstacle), all closed.
+std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clearance);
+
+// The outline itself when it is star-shaped about the origin (every edge turns counter-clockwise
+// about it), else its convex hull: a star-shaped polygon holding the outline.
+std::vector<Eigen::Vector2d> star_polygon(const std::vector<Eigen::Vector2d>& outline);
+
+}  // namespace tessa::pack
