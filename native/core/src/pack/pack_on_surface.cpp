@@ -44,7 +44,10 @@ constexpr double kAligningAnisotropy = 0.2;
 constexpr double kCompactionReach = 0.5;
 constexpr double kUnboundedScale = 4;
 constexpr size_t kInsertionCandidates = 200;
-constexpr int kCompactionSweeps = 6;
+constexpr int kCompactionSweeps = 8;
+// Linear-programming steps after each pattern search, and their largest turn (radians).
+constexpr int kSeparatedSteps = 3;
+constexpr double kSeparatedTurn = 0.1;
 
 // A placed tile: its anchor on the surface (where the footprint's centroid lies), the surface
 // normal there, the direction of its local X axis, and its scale.
@@ -279,36 +282,92 @@ class SurfacePacker {
       tiles[t].scale = std::min(tiles[t].scale, exact);
     }
     for (int sweep = 0; sweep < sweeps; ++sweep) {
-      for (size_t t = 0; t < tiles.size(); ++t) {
+      for (size_t k = 0; k < tiles.size(); ++k) {
         progress_.check();
-        grow(tiles, t, max_scale);
+        // Forward and backward in turn, so that no side of a tile is always the first to grow.
+        grow(tiles, sweep % 2 ? tiles.size() - 1 - k : k, min_scale, max_scale, true);
       }
-      if (insert_kinds) insert_exact(tiles, min_scale, max_scale);
+      // Tiles that have not grown back to min_scale leave their room to the others.
+      if (insert_kinds && sweep > 0) {
+        tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }), tiles.end());
+        insert_exact(tiles, min_scale, max_scale);
+      }
     }
   }
 
   // Moves tile t where its exact scale among its neighbours is largest, when its checked scale
-  // there is no smaller than its own.
-  void grow(std::vector<Tile>& tiles, size_t t, double max_scale) {
+  // there is no smaller than its own; or, with `any_kind`, gives it the kind and place that cover
+  // most, when that is another kind that covers more than it does, at min_scale at least.
+  void grow(std::vector<Tile>& tiles, size_t t, double min_scale, double max_scale, bool any_kind) {
     Tile& tile = tiles[t];
-    const double reach = kCompactionReach * footprints_[size_t(tile.source)].radius * max_scale;
-    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, t, tile, tile.source, max_scale, reach);
-    const std::vector<Eigen::Vector2d>& star = footprints_[size_t(tile.source)].star;
-    const auto scale_of = [&](const Move& move) {
-      if (move.offset.norm() > reach) return 0.0;
-      return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
+    const auto covered = [&](int kind, double scale) {
+      return std::pow(std::min(scale, max_scale), 2) * footprints_[size_t(kind)].area;
     };
-    const double here = scale_of(Move{});
-    const Move move = search(tile.source, tile, scale_of);
-    if (!(move.scale > here * (1 + 1e-9))) return;
-    Tile moved = tile;
-    place(moved, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
-          true);
-    const double checked = exact_scale(tiles, t, moved, moved.source, max_scale, Move{});
-    if (std::min(checked, max_scale) < tile.scale || checked <= here) return;
-    moved.scale = std::min(checked, max_scale);
-    moved.fitted = checked;
-    tile = moved;
+    Move own;
+    double here = 0;
+    int best_kind = -1;
+    Move best;
+    for (int kind = 0; kind < int(footprints_.size()); ++kind) {
+      if (!any_kind && kind != tile.source) continue;
+      const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
+      const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, t, tile, kind, max_scale, reach);
+      const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
+      const auto scale_of = [&](const Move& move) {
+        if (move.offset.norm() > reach) return 0.0;
+        return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
+      };
+      const Move move = separated(kind, search(kind, tile, scale_of), obstacles, max_scale, scale_of);
+      if (kind == tile.source) {
+        here = scale_of(Move{});
+        own = move;
+      } else if (move.scale >= min_scale && (best_kind < 0 || covered(kind, move.scale) > covered(best_kind, best.scale))) {
+        best_kind = kind;
+        best = move;
+      }
+    }
+    const auto moved = [&](int kind, const Move& move) {
+      Tile out = tile;
+      out.source = kind;
+      place(out, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
+            true);
+      out.fitted = exact_scale(tiles, t, out, kind, max_scale, Move{});
+      out.scale = std::min(out.fitted, max_scale);
+      return out;
+    };
+    const double current = covered(tile.source, tile.scale);
+    if (best_kind >= 0 && covered(best_kind, best.scale) > std::max(current, covered(tile.source, own.scale)) * (1 + 1e-3)) {
+      const Tile other = moved(best_kind, best);
+      if (other.scale >= min_scale && covered(best_kind, other.scale) > current * (1 + 1e-3)) {
+        tile = other;
+        return;
+      }
+    }
+    if (!(own.scale > here * (1 + 1e-9))) return;
+    const Tile same = moved(tile.source, own);
+    if (same.scale >= tile.scale && same.fitted > here) tile = same;
+  }
+
+  // From the pattern search's move, linear-programming steps (star_fit.h's separated_growth) while
+  // they allow a larger exact scale: where the tile touches several neighbours, the pattern
+  // search's axis moves all shrink it, while a joint move of centre, turn and scale may not.
+  template <typename ScaleOf>
+  Move separated(int source, Move move, const std::vector<Obstacle>& obstacles, double max_scale,
+                 const ScaleOf& scale_of) const {
+    const TileFootprint& footprint = footprints_[size_t(source)];
+    for (int step = 0; step < kSeparatedSteps; ++step) {
+      PolygonPlacement from;
+      from.centre = move.offset;
+      from.turn = move.turn;
+      from.scale = move.scale;
+      const auto next = separated_growth(footprint.star, from, obstacles, kUnboundedScale * max_scale, 0.1 * from.scale * footprint.radius,
+                                         kSeparatedTurn);
+      if (!next) break;
+      Move candidate{next->centre, next->turn, 0};
+      candidate.scale = scale_of(candidate);
+      if (!(candidate.scale > move.scale * (1 + 1e-9))) break;
+      move = candidate;
+    }
+    return move;
   }
 
   // Inserts tiles at the surface samples farthest from every placed outline, of the kind that

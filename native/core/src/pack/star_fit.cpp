@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include "linear_program.h"
+
 namespace tessa::pack {
 namespace {
 
@@ -46,7 +48,91 @@ bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& 
   return in;
 }
 
+// Whether the closed polyline (either orientation) or segment is convex.
+bool convex(const Obstacle& obstacle) {
+  const std::vector<Eigen::Vector2d>& p = obstacle.points;
+  if (p.size() < 3) return true;
+  if (!obstacle.closed) return false;
+  int sign = 0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double turn = cross(p[(k + 1) % p.size()] - p[k], p[(k + 2) % p.size()] - p[(k + 1) % p.size()]);
+    if (turn == 0) continue;
+    if (sign == 0) sign = turn > 0 ? 1 : -1;
+    if ((turn > 0 ? 1 : -1) != sign) return false;
+  }
+  return true;
+}
+
+// The unit normal n, among the edge normals of both point sets, that maximises
+// min n·obstacle − max n·polygon, and that gap.
+std::pair<Eigen::Vector2d, double> separating_line(const std::vector<Eigen::Vector2d>& polygon,
+                                                   const std::vector<Eigen::Vector2d>& obstacle) {
+  Eigen::Vector2d best(1, 0);
+  double best_gap = -std::numeric_limits<double>::infinity();
+  const auto consider = [&](const std::vector<Eigen::Vector2d>& points) {
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Eigen::Vector2d e = points[(k + 1) % points.size()] - points[k];
+      if (e.squaredNorm() == 0) continue;
+      for (const double sign : {1.0, -1.0}) {
+        const Eigen::Vector2d n = sign * Eigen::Vector2d(e.y(), -e.x()).normalized();
+        double low = std::numeric_limits<double>::infinity(), high = -low;
+        for (const Eigen::Vector2d& q : obstacle) low = std::min(low, n.dot(q));
+        for (const Eigen::Vector2d& p : polygon) high = std::max(high, n.dot(p));
+        if (low - high > best_gap) best_gap = low - high, best = n;
+      }
+    }
+  };
+  consider(polygon);
+  consider(obstacle);
+  return {best, best_gap};
+}
+
 }  // namespace
+
+std::optional<PolygonPlacement> separated_growth(const std::vector<Eigen::Vector2d>& polygon,
+                                                 const PolygonPlacement& from, const std::vector<Obstacle>& obstacles,
+                                                 double max_scale, double max_shift, double max_turn) {
+  if (!convex(Obstacle{polygon, true})) return std::nullopt;
+  const double c = std::cos(from.turn), s = std::sin(from.turn);
+  std::vector<Eigen::Vector2d> turned, placed;
+  for (const Eigen::Vector2d& v : polygon) {
+    turned.emplace_back(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+    placed.push_back(from.centre + from.scale * turned.back());
+  }
+  std::vector<std::pair<Eigen::Vector2d, double>> lines;
+  for (const Obstacle& o : obstacles) {
+    if (o.points.empty()) continue;
+    if (!convex(o)) return std::nullopt;
+    const auto [n, gap] = separating_line(placed, o.points);
+    double low = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector2d& q : o.points) low = std::min(low, n.dot(q));
+    lines.emplace_back(n, low);
+  }
+  // x = (centre, scale, u): a corner v goes to centre + scale·R·v + u·J·R·v, J the quarter turn,
+  // so that u / scale is the further turn.
+  LinearProgram lp;
+  const Eigen::Index rows = Eigen::Index(lines.size() * turned.size() + 2);
+  lp.A.setZero(rows, 4);
+  lp.b.setZero(rows);
+  Eigen::Index r = 0;
+  for (const auto& [n, d] : lines)
+    for (const Eigen::Vector2d& v : turned) {
+      lp.A.row(r) << n.x(), n.y(), n.dot(v), n.dot(Eigen::Vector2d(-v.y(), v.x()));
+      lp.b[r++] = d;
+    }
+  lp.A.row(r++) << 0, 0, -max_turn, 1;
+  lp.A.row(r++) << 0, 0, -max_turn, -1;
+  lp.objective = Eigen::Vector4d(0, 0, 1, 0);
+  lp.lower = Eigen::Vector4d(from.centre.x() - max_shift, from.centre.y() - max_shift, 0, -max_turn * max_scale);
+  lp.upper = Eigen::Vector4d(from.centre.x() + max_shift, from.centre.y() + max_shift, max_scale, max_turn * max_scale);
+  const auto x = maximise(lp);
+  if (!x || !((*x)[2] > 0)) return std::nullopt;
+  PolygonPlacement out;
+  out.centre = x->head<2>();
+  out.scale = (*x)[2];
+  out.turn = from.turn + (*x)[3] / (*x)[2];
+  return out;
+}
 
 double star_scale(const std::vector<Eigen::Vector2d>& star, const Eigen::Vector2d& centre, double turn,
                   const std::vector<Obstacle>& obstacles) {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace tessa::pack {
@@ -25,6 +26,24 @@ struct Obstacle {
 // closed obstacle, infinity when nothing bounds it.
 double star_scale(const std::vector<Eigen::Vector2d>& star, const Eigen::Vector2d& centre, double turn,
                   const std::vector<Obstacle>& obstacles);
+
+// A placement of a polygon: centre + scale·R(turn)·p.
+struct PolygonPlacement {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double turn = 0;
+  double scale = 0;
+};
+
+// For a convex polygon among convex obstacles: the placement of largest scale (up to max_scale),
+// moved by at most `max_shift` and turned by at most `max_turn`, that keeps it behind one
+// separating line per obstacle, the line of largest gap between the obstacle and the polygon at
+// `from` (Ma, Chen, Hu, Wang, "Packing irregular objects in 3D space via hybrid optimization",
+// CGF 2018: a linear program in the centre, scale and linearised turn). Its turn is linearised, so
+// the exact scale at the result is star_scale's; nothing when an obstacle is not convex or the
+// program fails.
+std::optional<PolygonPlacement> separated_growth(const std::vector<Eigen::Vector2d>& polygon,
+                                                 const PolygonPlacement& from, const std::vector<Obstacle>& obstacles,
+                                                 double max_scale, double max_shift, double max_turn);
 
 // The obstacles grown by `clearance` > 0 (Clipper's offset with square joins, whose outline
 // contains every point within `clearance` of the obstacle), all closed.
