@@ -31,11 +31,12 @@ SurfaceMesh placed(const Mesh& mesh, const PackInstance& instance, double shrink
   return out;
 }
 
-// Number of instance pairs whose meshes, each shrunk by 1%, intersect or nest (CGAL's exact test).
-int overlapping_pairs(const std::vector<Mesh>& objects, const PackResult& result) {
+// Number of instance pairs whose meshes, each shrunk by `shrink` (1% unless told), intersect or
+// nest (CGAL's exact test).
+int overlapping_pairs(const std::vector<Mesh>& objects, const PackResult& result, double shrink = 0.01) {
   std::vector<SurfaceMesh> meshes;
   for (const PackInstance& instance : result.instances)
-    meshes.push_back(placed(objects[size_t(instance.source)], instance, 0.01));
+    meshes.push_back(placed(objects[size_t(instance.source)], instance, shrink));
   int pairs = 0;
   for (size_t a = 0; a < meshes.size(); ++a)
     for (size_t b = a + 1; b < meshes.size(); ++b)
@@ -70,6 +71,19 @@ Mesh prism(int corners, double r, double height) {
     F.push_back({k, j, corners + j});
     F.push_back({k, corners + j, corners + k});
   }
+  return test::mesh_of(V, F);
+}
+
+// A flat polygon without thickness (a triangle fan from its first corner), corners given
+// counter-clockwise by their angles in degrees at the radii given.
+Mesh flat_polygon(const std::vector<double>& degrees, const std::vector<double>& radii) {
+  std::vector<Eigen::Vector3d> V;
+  std::vector<std::array<int, 3>> F;
+  for (size_t k = 0; k < degrees.size(); ++k)
+    V.emplace_back(radii[k] * std::cos(degrees[k] * M_PI / 180), radii[k] * std::sin(degrees[k] * M_PI / 180), 0);
+  V.emplace_back(0, 0, 0);
+  const int centre = int(degrees.size());
+  for (int k = 0; k < centre; ++k) F.push_back({centre, k, (k + 1) % centre});
   return test::mesh_of(V, F);
 }
 
@@ -221,6 +235,29 @@ TEST(PackOnSurface, TilesCoverTheSphereWithoutOverlap) {
     EXPECT_GT(z.dot(centre.normalized()), 0.99);
   }
   EXPECT_GT(result.coverage, 0.6);
+}
+
+// The last phase grows every tile against its neighbours' placed outlines: irregular convex tiles
+// cover more of the sphere than their Voronoi regions alone let them (64.4% before that phase), and
+// concave stars interlock, and no two tiles meet, even shrunk by a millionth of their size.
+TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
+  const std::vector<Mesh> convex{flat_polygon({0, 80, 150, 230, 300}, {0.15, 0.15, 0.15, 0.15, 0.15}),
+                                 flat_polygon({10, 120, 200, 280}, {0.15, 0.15, 0.15, 0.15})};
+  std::vector<double> star_angles, star_radii;
+  for (int k = 0; k < 10; ++k) star_angles.push_back(36.0 * k), star_radii.push_back(k % 2 ? 0.09 : 0.16);
+  const std::vector<Mesh> stars{flat_polygon(star_angles, star_radii)};
+  SurfacePackingOptions options;
+  options.iterations = 20;
+  Progress progress;
+  for (const auto& [tiles, least] : {std::pair{convex, 0.75}, std::pair{stars, 0.6}}) {
+    const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
+    EXPECT_GT(result.coverage, least);
+    EXPECT_EQ(overlapping_pairs(tiles, result, 1e-6), 0);
+    for (const PackInstance& instance : result.instances) {
+      EXPECT_GE(instance_scale(instance), options.min_scale - 1e-12);
+      EXPECT_LE(instance_scale(instance), options.max_scale + 1e-12);
+    }
+  }
 }
 
 TEST(PackOnSurface, CountedTilesShareOneScaleRange) {

@@ -303,48 +303,56 @@ class SurfacePacker {
     const auto covered = [&](int kind, double scale) {
       return std::pow(std::min(scale, max_scale), 2) * footprints_[size_t(kind)].area;
     };
-    Move own;
     double here = 0;
+    const Move own = compaction_move(tiles, t, tile, tile.source, max_scale, &here);
     int best_kind = -1;
     Move best;
-    for (int kind = 0; kind < int(footprints_.size()); ++kind) {
-      if (!any_kind && kind != tile.source) continue;
-      const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
-      const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, t, tile, kind, max_scale, reach);
-      const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
-      const auto scale_of = [&](const Move& move) {
-        if (move.offset.norm() > reach) return 0.0;
-        return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
-      };
-      const Move move = separated(kind, search(kind, tile, scale_of), obstacles, max_scale, scale_of);
-      if (kind == tile.source) {
-        here = scale_of(Move{});
-        own = move;
-      } else if (move.scale >= min_scale && (best_kind < 0 || covered(kind, move.scale) > covered(best_kind, best.scale))) {
-        best_kind = kind;
-        best = move;
-      }
+    for (int kind = 0; kind < int(footprints_.size()) && any_kind; ++kind) {
+      if (kind == tile.source) continue;
+      const Move move = compaction_move(tiles, t, tile, kind, max_scale);
+      if (move.scale >= min_scale && (best_kind < 0 || covered(kind, move.scale) > covered(best_kind, best.scale)))
+        best_kind = kind, best = move;
     }
-    const auto moved = [&](int kind, const Move& move) {
-      Tile out = tile;
-      out.source = kind;
-      place(out, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
-            true);
-      out.fitted = exact_scale(tiles, t, out, kind, max_scale, Move{});
-      out.scale = std::min(out.fitted, max_scale);
-      return out;
-    };
     const double current = covered(tile.source, tile.scale);
     if (best_kind >= 0 && covered(best_kind, best.scale) > std::max(current, covered(tile.source, own.scale)) * (1 + 1e-3)) {
-      const Tile other = moved(best_kind, best);
+      const Tile other = moved(tiles, t, tile, best_kind, best, max_scale);
       if (other.scale >= min_scale && covered(best_kind, other.scale) > current * (1 + 1e-3)) {
         tile = other;
         return;
       }
     }
     if (!(own.scale > here * (1 + 1e-9))) return;
-    const Tile same = moved(tile.source, own);
+    const Tile same = moved(tiles, t, tile, tile.source, own, max_scale);
     if (same.scale >= tile.scale && same.fitted > here) tile = same;
+  }
+
+  // The move of a tile of kind `kind` at `tile`'s place to where its exact scale among the tiles
+  // other than `self` is largest: a pattern search, then linear-programming steps; `here`, when
+  // given, receives the exact scale where it is.
+  Move compaction_move(const std::vector<Tile>& tiles, size_t self, const Tile& tile, int kind, double max_scale,
+                       double* here = nullptr) const {
+    const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
+    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, self, tile, kind, max_scale, reach);
+    const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
+    const auto scale_of = [&](const Move& move) {
+      if (move.offset.norm() > reach) return 0.0;
+      return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
+    };
+    if (here) *here = scale_of(Move{});
+    return separated(kind, search(kind, tile, scale_of), obstacles, max_scale, scale_of);
+  }
+
+  // The tile of kind `kind` moved by `move`, at the exact scale (up to max_scale) that the tiles
+  // other than `self` leave it there.
+  Tile moved(const std::vector<Tile>& tiles, size_t self, const Tile& tile, int kind, const Move& move,
+             double max_scale) const {
+    Tile out = tile;
+    out.source = kind;
+    place(out, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
+          true);
+    out.fitted = exact_scale(tiles, self, out, kind, max_scale, Move{});
+    out.scale = std::min(out.fitted, max_scale);
+    return out;
   }
 
   // From the pattern search's move, linear-programming steps (star_fit.h's separated_growth) while
@@ -398,25 +406,11 @@ class SurfacePacker {
       Tile best;
       double best_area = 0;
       for (int kind = 0; kind < int(footprints_.size()); ++kind) {
-        start.source = kind;
-        const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
-        const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, tiles.size(), start, kind, max_scale, reach);
-        const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
-        const Move move = search(kind, start, [&](const Move& m) {
-          if (m.offset.norm() > reach) return 0.0;
-          return std::min(star_scale(star, m.offset, m.turn, obstacles), kUnboundedScale * max_scale);
-        });
+        const Move move = compaction_move(tiles, tiles.size(), start, kind, max_scale);
         if (move.scale < min_scale) continue;
-        Tile tile = start;
-        place(tile, start.anchor + move.offset.x() * start.axis + move.offset.y() * start.normal.cross(start.axis),
-              move.turn, true);
-        const double checked = std::min(exact_scale(tiles, tiles.size(), tile, kind, max_scale, Move{}), max_scale);
-        const double area = checked * checked * footprints_[size_t(kind)].area;
-        if (checked < min_scale || area <= best_area) continue;
-        tile.scale = checked;
-        tile.fitted = checked;
-        best = tile;
-        best_area = area;
+        const Tile tile = moved(tiles, tiles.size(), start, kind, move, max_scale);
+        const double area = tile.scale * tile.scale * footprints_[size_t(kind)].area;
+        if (tile.scale >= min_scale && area > best_area) best = tile, best_area = area;
       }
       if (best_area > 0) tiles.push_back(best);
     }
@@ -568,29 +562,40 @@ class SurfacePacker {
     return best;
   }
 
-  // The footprint points placed on the tile's tangent plane.
-  std::vector<Eigen::Vector3d> outline_points(const Tile& tile, const std::vector<Eigen::Vector2d>& points) const {
+  // The footprint points placed on the tile's tangent plane, raised by `height` along its normal.
+  std::vector<Eigen::Vector3d> outline_points(const Tile& tile, const std::vector<Eigen::Vector2d>& points,
+                                              double height = 0) const {
     const Eigen::Vector3d side = tile.normal.cross(tile.axis);
     std::vector<Eigen::Vector3d> placed;
-    for (const Eigen::Vector2d& p : points) placed.push_back(tile.anchor + tile.scale * (p.x() * tile.axis + p.y() * side));
+    for (const Eigen::Vector2d& p : points)
+      placed.push_back(tile.anchor + tile.scale * (p.x() * tile.axis + p.y() * side + height * tile.normal));
     return placed;
   }
 
   // The outlines of the tiles other than `self` that a tile of kind `source` at `at`, up to scale
   // `cap` and moved by up to `reach`, might meet (by their bounding spheres), and the surface's
   // boundary edges, projected on its tangent plane and grown by the gap (half of it at the
-  // boundary).
+  // boundary). Open obstacles (boundary edges, corner paths) bound nothing inside: a tile whose
+  // centre lies closer to one than the relief's height would not reach min_scale anyway.
   std::vector<Obstacle> neighbour_obstacles(const std::vector<Tile>& tiles, size_t self, const Tile& at, int source,
                                             double cap, double reach) const {
     const double own = footprints_[size_t(source)].bound * cap + reach + options_.gap;
-    std::vector<Obstacle> neighbours, boundary;
+    std::vector<Obstacle> neighbours, corners, boundary;
     for (size_t j = 0; j < tiles.size(); ++j) {
       if (j == self) continue;
       const double extent = own + footprints_[size_t(tiles[j].source)].bound * tiles[j].scale;
       if ((tiles[j].anchor - at.anchor).squaredNorm() >= extent * extent) continue;
-      Obstacle o;
-      o.points = chart(at, outline_points(tiles[j], footprints_[size_t(tiles[j].source)].outline));
-      neighbours.push_back(std::move(o));
+      // A tile with relief spans its outline swept from its lowest to its highest level: the
+      // outlines at both levels and the paths of their corners bound that.
+      const TileFootprint& footprint = footprints_[size_t(tiles[j].source)];
+      Obstacle low, high;
+      low.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.low));
+      if (footprint.high > footprint.low) {
+        high.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.high));
+        for (size_t k = 0; k < low.points.size(); ++k) corners.push_back(Obstacle{{low.points[k], high.points[k]}, false});
+        neighbours.push_back(std::move(high));
+      }
+      neighbours.push_back(std::move(low));
     }
     for (const auto& [a, b] : boundary_edges_) {
       const Eigen::Vector3d p = base_.V.row(a), q = base_.V.row(b);
@@ -602,8 +607,10 @@ class SurfacePacker {
     }
     if (options_.gap > 0) {
       neighbours = grown(neighbours, options_.gap);
+      corners = grown(corners, options_.gap);
       boundary = grown(boundary, 0.5 * options_.gap);
     }
+    neighbours.insert(neighbours.end(), corners.begin(), corners.end());
     neighbours.insert(neighbours.end(), boundary.begin(), boundary.end());
     return neighbours;
   }

@@ -106,6 +106,8 @@ TileFootprint tile_footprint(const Mesh& tile, const char* what) {
     footprint.radius = std::max(footprint.radius, footprint.outline.back().norm());
   }
   footprint.star = star_polygon(footprint.outline);
+  footprint.low = tile.V.col(2).minCoeff();
+  footprint.high = tile.V.col(2).maxCoeff();
   for (Eigen::Index v = 0; v < tile.V.rows(); ++v)
     footprint.bound = std::max(footprint.bound, (tile.V.row(v) - Eigen::RowVector3d(footprint.centroid.x(), footprint.centroid.y(), 0)).norm());
   // Over a bin's sector, the farthest outline points are vertices inside it or crossings of its
