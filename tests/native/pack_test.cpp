@@ -238,8 +238,9 @@ TEST(PackOnSurface, TilesCoverTheSphereWithoutOverlap) {
 }
 
 // The last phase grows every tile against its neighbours' placed outlines: irregular convex tiles
-// cover more of the sphere than their Voronoi regions alone let them (64.4% before that phase), and
-// concave stars interlock, and no two tiles meet, even shrunk by a millionth of their size.
+// cover 84% of the sphere where their Voronoi regions alone let them cover 74%, concave stars 65%
+// where their regions let them cover 57%, and no two tiles meet, even shrunk by a millionth of their
+// size.
 TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
   const std::vector<Mesh> convex{flat_polygon({0, 80, 150, 230, 300}, {0.15, 0.15, 0.15, 0.15, 0.15}),
                                  flat_polygon({10, 120, 200, 280}, {0.15, 0.15, 0.15, 0.15})};
@@ -249,7 +250,7 @@ TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
   SurfacePackingOptions options;
   options.iterations = 20;
   Progress progress;
-  for (const auto& [tiles, least] : {std::pair{convex, 0.75}, std::pair{stars, 0.6}}) {
+  for (const auto& [tiles, least] : {std::pair{convex, 0.8}, std::pair{stars, 0.6}}) {
     const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
     EXPECT_GT(result.coverage, least);
     EXPECT_EQ(overlapping_pairs(tiles, result, 1e-6), 0);

@@ -11,6 +11,11 @@
 // the kind that covers most of their region; those that no longer reach the smallest scale are
 // replaced by another kind or removed, and new tiles are inserted where the sites are farthest
 // apart, as long as they fit at the smallest scale.
+//
+// The regions leave room between the tiles: a last compaction phase grows each tile, one after
+// another, against its neighbours' actual outlines projected on its tangent plane (an exact
+// star-polygon contact test, star_fit.h, and linear-programming steps for convex tiles), lets it
+// take another kind where that covers more, and inserts tiles into the holes that remain.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -48,6 +53,9 @@ constexpr int kCompactionSweeps = 8;
 // Linear-programming steps after each pattern search, and their largest turn (radians).
 constexpr int kSeparatedSteps = 3;
 constexpr double kSeparatedTurn = 0.1;
+// A step's largest growth factor, and its largest shift (times the tile's size).
+constexpr double kSeparatedGrowth = 1.25;
+constexpr double kSeparatedShift = 0.1;
 
 // A placed tile: its anchor on the surface (where the footprint's centroid lies), the surface
 // normal there, the direction of its local X axis, and its scale.
@@ -212,17 +220,7 @@ class SurfacePacker {
     Points sites = outline_sites(tiles);
     std::vector<int> counts(footprints_.size(), 0);
     for (const Tile& t : tiles) counts[size_t(t.source)] += 1;
-    std::vector<std::pair<double, Eigen::Index>> far;
-    {
-      const PointIndex<3> index(sites);
-      for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
-        uint32_t nearest;
-        double squared;
-        index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
-        far.emplace_back(-squared, s);
-      }
-    }
-    std::sort(far.begin(), far.end());
+    const std::vector<std::pair<double, Eigen::Index>> far = farthest_samples(sites);
     std::vector<Eigen::Vector3d> obstacles;
     for (Eigen::Index s = 0; s < sites.rows(); ++s) obstacles.push_back(sites.row(s).transpose());
     int inserted = 0;
@@ -289,7 +287,8 @@ class SurfacePacker {
       }
       // Tiles that have not grown back to min_scale leave their room to the others.
       if (insert_kinds && sweep > 0) {
-        tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }), tiles.end());
+        tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }),
+                    tiles.end());
         insert_exact(tiles, min_scale, max_scale);
       }
     }
@@ -339,7 +338,7 @@ class SurfacePacker {
       return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
     };
     if (here) *here = scale_of(Move{});
-    return separated(kind, search(kind, tile, scale_of), obstacles, max_scale, scale_of);
+    return separated(kind, tile, search(kind, tile, scale_of), obstacles, scale_of);
   }
 
   // The tile of kind `kind` moved by `move`, at the exact scale (up to max_scale) that the tiles
@@ -359,7 +358,7 @@ class SurfacePacker {
   // they allow a larger exact scale: where the tile touches several neighbours, the pattern
   // search's axis moves all shrink it, while a joint move of centre, turn and scale may not.
   template <typename ScaleOf>
-  Move separated(int source, Move move, const std::vector<Obstacle>& obstacles, double max_scale,
+  Move separated(int source, const Tile& tile, Move move, const std::vector<Obstacle>& obstacles,
                  const ScaleOf& scale_of) const {
     const TileFootprint& footprint = footprints_[size_t(source)];
     for (int step = 0; step < kSeparatedSteps; ++step) {
@@ -367,8 +366,9 @@ class SurfacePacker {
       from.centre = move.offset;
       from.turn = move.turn;
       from.scale = move.scale;
-      const auto next = separated_growth(footprint.star, from, obstacles, kUnboundedScale * max_scale, 0.1 * from.scale * footprint.radius,
-                                         kSeparatedTurn);
+      const auto next = separated_growth(footprint.star, from, obstacles, kSeparatedGrowth * from.scale,
+                                         kSeparatedShift * from.scale * footprint.radius,
+                                         tile.aligned ? 0.0 : kSeparatedTurn);
       if (!next) break;
       Move candidate{next->centre, next->turn, 0};
       candidate.scale = scale_of(candidate);
@@ -384,20 +384,12 @@ class SurfacePacker {
     if (tiles.empty()) return;
     Points outlines(Eigen::Index(tiles.size()) * kOutlineSites, 3);
     for (size_t t = 0; t < tiles.size(); ++t) {
-      const std::vector<Eigen::Vector3d> points = outline_points(tiles[t], footprints_[size_t(tiles[t].source)].outline_samples(kOutlineSites));
-      for (int k = 0; k < kOutlineSites; ++k) outlines.row(Eigen::Index(t) * kOutlineSites + k) = points[size_t(k)].transpose();
+      const std::vector<Eigen::Vector3d> points =
+          outline_points(tiles[t], footprints_[size_t(tiles[t].source)].outline_samples(kOutlineSites));
+      for (int k = 0; k < kOutlineSites; ++k)
+        outlines.row(Eigen::Index(t) * kOutlineSites + k) = points[size_t(k)].transpose();
     }
-    std::vector<std::pair<double, Eigen::Index>> far;
-    {
-      const PointIndex<3> index(outlines);
-      for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
-        uint32_t nearest;
-        double squared;
-        index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
-        far.emplace_back(-squared, s);
-      }
-    }
-    std::sort(far.begin(), far.end());
+    const std::vector<std::pair<double, Eigen::Index>> far = farthest_samples(outlines);
     const double least = std::pow(0.5 * min_scale * smallest_radius(), 2);
     for (size_t c = 0; c < far.size() && c < kInsertionCandidates && -far[c].first >= least; ++c) {
       progress_.check();
@@ -447,6 +439,20 @@ class SurfacePacker {
     double r = std::numeric_limits<double>::infinity();
     for (const TileFootprint& t : footprints_) r = std::min(r, t.radius);
     return r;
+  }
+
+  // The surface samples, farthest from every point first, as (−squared distance, sample).
+  std::vector<std::pair<double, Eigen::Index>> farthest_samples(const Points& points) const {
+    std::vector<std::pair<double, Eigen::Index>> far;
+    const PointIndex<3> index(points);
+    for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
+      uint32_t nearest;
+      double squared;
+      index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
+      far.emplace_back(-squared, s);
+    }
+    std::sort(far.begin(), far.end());
+    return far;
   }
 
   // Area-weighted random points on the surface, for the start and for finding empty places.
@@ -586,14 +592,20 @@ class SurfacePacker {
       const double extent = own + footprints_[size_t(tiles[j].source)].bound * tiles[j].scale;
       if ((tiles[j].anchor - at.anchor).squaredNorm() >= extent * extent) continue;
       // A tile with relief spans its outline swept from its lowest to its highest level: the
-      // outlines at both levels and the paths of their corners bound that.
+      // outlines at both levels and the paths of their corners bound that (their convex hull, for
+      // a convex outline).
       const TileFootprint& footprint = footprints_[size_t(tiles[j].source)];
       Obstacle low, high;
       low.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.low));
       if (footprint.high > footprint.low) {
         high.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.high));
-        for (size_t k = 0; k < low.points.size(); ++k) corners.push_back(Obstacle{{low.points[k], high.points[k]}, false});
-        neighbours.push_back(std::move(high));
+        if (footprint.convex) {
+          low.points.insert(low.points.end(), high.points.begin(), high.points.end());
+          low.points = convex_hull(low.points);
+        } else {
+          for (size_t k = 0; k < low.points.size(); ++k) corners.push_back(Obstacle{{low.points[k], high.points[k]}, false});
+          neighbours.push_back(std::move(high));
+        }
       }
       neighbours.push_back(std::move(low));
     }
@@ -772,7 +784,9 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
       unit = std::min(unit, smallest / options.min_scale);
       for (Tile& t : placed) t.scale = std::min(t.scale, options.max_scale * unit);
     } else {
-      packer.replace_or_remove(placed, options.min_scale, options.max_scale, placed.size());
+      // Tiles that their regions hold below min_scale may still reach it among their neighbours'
+      // outlines: compaction removes those that do not.
+      packer.replace_or_remove(placed, options.min_scale, options.max_scale, 0);
       for (Tile& t : placed) t.scale = std::min(t.fitted, options.max_scale);
       packer.compact(placed, options.min_scale, options.max_scale, kCompactionSweeps, true);
       placed.erase(std::remove_if(placed.begin(), placed.end(), [&](const Tile& t) { return t.scale < options.min_scale; }),

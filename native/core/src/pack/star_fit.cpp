@@ -48,19 +48,9 @@ bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& 
   return in;
 }
 
-// Whether the closed polyline (either orientation) or segment is convex.
+// Whether the closed polyline or segment is convex.
 bool convex(const Obstacle& obstacle) {
-  const std::vector<Eigen::Vector2d>& p = obstacle.points;
-  if (p.size() < 3) return true;
-  if (!obstacle.closed) return false;
-  int sign = 0;
-  for (size_t k = 0; k < p.size(); ++k) {
-    const double turn = cross(p[(k + 1) % p.size()] - p[k], p[(k + 2) % p.size()] - p[(k + 1) % p.size()]);
-    if (turn == 0) continue;
-    if (sign == 0) sign = turn > 0 ? 1 : -1;
-    if ((turn > 0 ? 1 : -1) != sign) return false;
-  }
-  return true;
+  return obstacle.points.size() < 3 || (obstacle.closed && is_convex(obstacle.points));
 }
 
 // The unit normal n, among the edge normals of both point sets, that maximises
@@ -92,18 +82,23 @@ std::pair<Eigen::Vector2d, double> separating_line(const std::vector<Eigen::Vect
 std::optional<PolygonPlacement> separated_growth(const std::vector<Eigen::Vector2d>& polygon,
                                                  const PolygonPlacement& from, const std::vector<Obstacle>& obstacles,
                                                  double max_scale, double max_shift, double max_turn) {
-  if (!convex(Obstacle{polygon, true})) return std::nullopt;
+  if (!is_convex(polygon)) return std::nullopt;
   const double c = std::cos(from.turn), s = std::sin(from.turn);
   std::vector<Eigen::Vector2d> turned, placed;
   for (const Eigen::Vector2d& v : polygon) {
     turned.emplace_back(c * v.x() - s * v.y(), s * v.x() + c * v.y());
     placed.push_back(from.centre + from.scale * turned.back());
   }
+  // No corner moves farther than this, so lines farther away cannot bind.
+  double radius = 0;
+  for (const Eigen::Vector2d& v : polygon) radius = std::max(radius, v.norm());
+  const double travel = max_shift + (max_scale - from.scale) * radius + max_turn * max_scale * radius;
   std::vector<std::pair<Eigen::Vector2d, double>> lines;
   for (const Obstacle& o : obstacles) {
     if (o.points.empty()) continue;
     if (!convex(o)) return std::nullopt;
     const auto [n, gap] = separating_line(placed, o.points);
+    if (gap > travel) continue;
     double low = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector2d& q : o.points) low = std::min(low, n.dot(q));
     lines.emplace_back(n, low);
@@ -198,17 +193,31 @@ std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clear
   return out;
 }
 
-std::vector<Eigen::Vector2d> star_polygon(const std::vector<Eigen::Vector2d>& outline) {
-  bool star = true;
-  for (size_t k = 0; k < outline.size() && star; ++k) star = cross(outline[k], outline[(k + 1) % outline.size()]) > 0;
-  if (star) return outline;
+bool is_convex(const std::vector<Eigen::Vector2d>& p) {
+  int sign = 0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double turn = cross(p[(k + 1) % p.size()] - p[k], p[(k + 2) % p.size()] - p[(k + 1) % p.size()]);
+    if (turn == 0) continue;
+    if (sign == 0) sign = turn > 0 ? 1 : -1;
+    if ((turn > 0 ? 1 : -1) != sign) return false;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector2d> convex_hull(const std::vector<Eigen::Vector2d>& points) {
   using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
-  std::vector<Point> points, hull;
-  for (const Eigen::Vector2d& p : outline) points.emplace_back(p.x(), p.y());
-  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  std::vector<Point> in, hull;
+  for (const Eigen::Vector2d& p : points) in.emplace_back(p.x(), p.y());
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
   std::vector<Eigen::Vector2d> out;
   for (const Point& p : hull) out.emplace_back(p.x(), p.y());
   return out;
+}
+
+std::vector<Eigen::Vector2d> star_polygon(const std::vector<Eigen::Vector2d>& outline) {
+  bool star = true;
+  for (size_t k = 0; k < outline.size() && star; ++k) star = cross(outline[k], outline[(k + 1) % outline.size()]) > 0;
+  return star ? outline : convex_hull(outline);
 }
 
 }  // namespace tessa::pack

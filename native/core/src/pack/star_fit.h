@@ -49,6 +49,12 @@ std::optional<PolygonPlacement> separated_growth(const std::vector<Eigen::Vector
 // contains every point within `clearance` of the obstacle), all closed.
 std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clearance);
 
+// Whether the closed polygon (either orientation) is convex.
+bool is_convex(const std::vector<Eigen::Vector2d>& polygon);
+
+// The convex hull of the points, counter-clockwise.
+std::vector<Eigen::Vector2d> convex_hull(const std::vector<Eigen::Vector2d>& points);
+
 // The outline itself when it is star-shaped about the origin (every edge turns counter-clockwise
 // about it), else its convex hull: a star-shaped polygon holding the outline.
 std::vector<Eigen::Vector2d> star_polygon(const std::vector<Eigen::Vector2d>& outline);

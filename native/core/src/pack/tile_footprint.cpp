@@ -106,10 +106,11 @@ TileFootprint tile_footprint(const Mesh& tile, const char* what) {
     footprint.radius = std::max(footprint.radius, footprint.outline.back().norm());
   }
   footprint.star = star_polygon(footprint.outline);
+  footprint.convex = is_convex(footprint.outline);
   footprint.low = tile.V.col(2).minCoeff();
   footprint.high = tile.V.col(2).maxCoeff();
-  for (Eigen::Index v = 0; v < tile.V.rows(); ++v)
-    footprint.bound = std::max(footprint.bound, (tile.V.row(v) - Eigen::RowVector3d(footprint.centroid.x(), footprint.centroid.y(), 0)).norm());
+  const Eigen::RowVector3d base(footprint.centroid.x(), footprint.centroid.y(), 0);
+  for (Eigen::Index v = 0; v < tile.V.rows(); ++v) footprint.bound = std::max(footprint.bound, (tile.V.row(v) - base).norm());
   // Over a bin's sector, the farthest outline points are vertices inside it or crossings of its
   // two bounding rays (the distance along an edge piece is convex).
   footprint.envelope.assign(kEnvelopeBins, 0.0);

@@ -19,6 +19,7 @@ struct TileFootprint {
   std::vector<Eigen::Vector2d> star;
   double bound = 0;                       // largest distance of a tile vertex from the centroid at z = 0
   double low = 0, high = 0;               // range of the tile's Z coordinates
+  bool convex = false;                    // the outline is convex
   // envelope[k]: the largest distance from the centroid of an outline point whose direction lies in
   // [k, k + 1)·2π/size, so that the tile lies within r ≤ envelope(direction).
   std::vector<double> envelope;
