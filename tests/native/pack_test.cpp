@@ -262,13 +262,17 @@ TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
 }
 
 TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
-  const std::vector<Mesh> tiles{prism(4, 1.0, 0.05)};
+  const std::vector<Mesh> tiles{prism(4, 1.0, 0.05), prism(6, 0.8, 0.05)};
   SurfacePackingOptions options;
   options.count = 30;
   options.iterations = 20;
   Progress progress;
   const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
   ASSERT_EQ(result.instances.size(), 30u);
+  // Drawn evenly: the count fixes every kind's number.
+  int squares = 0;
+  for (const PackInstance& instance : result.instances) squares += instance.source == 0;
+  EXPECT_EQ(squares, 15);
   for (const PackInstance& instance : result.instances) {
     EXPECT_GE(instance_scale(instance), 0.8 * result.scale - 1e-12);
     EXPECT_LE(instance_scale(instance), 1.2 * result.scale + 1e-12);

@@ -271,9 +271,9 @@ class SurfacePacker {
   // so when it keeps clear of the projections of its neighbours' outlines on that plane it keeps
   // clear of them in space; each change is checked so at the tile's new place, hence every pair is
   // apart as seen by the one of the two that changed last. First, each tile shrinks to what its
-  // neighbours leave it, then `sweeps` growth sweeps follow, each one with insertions of new tiles
-  // into the largest holes (without a count: `insert_kinds`).
-  void compact(std::vector<Tile>& tiles, double min_scale, double max_scale, int sweeps, bool insert_kinds) {
+  // neighbours leave it, then `sweeps` growth sweeps follow. With `as_many_as_fit` (no count), tiles
+  // may take another kind, those below min_scale go, and new tiles are inserted into the holes.
+  void compact(std::vector<Tile>& tiles, double min_scale, double max_scale, int sweeps, bool as_many_as_fit) {
     for (size_t t = 0; t < tiles.size(); ++t) {
       progress_.check();
       const double exact = exact_scale(tiles, t, tiles[t], tiles[t].source, tiles[t].scale, Move{});
@@ -283,10 +283,10 @@ class SurfacePacker {
       for (size_t k = 0; k < tiles.size(); ++k) {
         progress_.check();
         // Forward and backward in turn, so that no side of a tile is always the first to grow.
-        grow(tiles, sweep % 2 ? tiles.size() - 1 - k : k, min_scale, max_scale, true);
+        grow(tiles, sweep % 2 ? tiles.size() - 1 - k : k, min_scale, max_scale, as_many_as_fit);
       }
       // Tiles that have not grown back to min_scale leave their room to the others.
-      if (insert_kinds && sweep > 0) {
+      if (as_many_as_fit && sweep > 0) {
         tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }),
                     tiles.end());
         insert_exact(tiles, min_scale, max_scale);
