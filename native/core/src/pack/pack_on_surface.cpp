@@ -11,6 +11,11 @@
 // the kind that covers most of their region; those that no longer reach the smallest scale are
 // replaced by another kind or removed, and new tiles are inserted where the sites are farthest
 // apart, as long as they fit at the smallest scale.
+//
+// The regions leave room between the tiles: a last compaction phase grows each tile, one after
+// another, against its neighbours' actual outlines projected on its tangent plane (an exact
+// star-polygon contact test, star_fit.h, and linear-programming steps for convex tiles), lets it
+// take another kind where that covers more, and inserts tiles into the holes that remain.
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -26,6 +31,7 @@
 #include "tessa/pack.h"
 #include "tessa/parallel.h"
 #include "tessa/restricted_voronoi.h"
+#include "star_fit.h"
 #include "tile_footprint.h"
 
 namespace tessa {
@@ -38,6 +44,18 @@ constexpr int kOutlineSites = 32;      // sites on each tile's outline
 constexpr int kSearchEvaluations = 60; // scale evaluations of one tile's pattern search
 // Principal directions of a field this anisotropic or more align tiles (curvature.h's measure).
 constexpr double kAligningAnisotropy = 0.2;
+// Compaction: how far a tile may move in one growth step (times its largest size), the scale
+// (times the largest) above which room counts as unbounded, and the holes tried for insertion.
+constexpr double kCompactionReach = 0.5;
+constexpr double kUnboundedScale = 4;
+constexpr size_t kInsertionCandidates = 200;
+constexpr int kCompactionSweeps = 8;
+// Linear-programming steps after each pattern search, and their largest turn (radians).
+constexpr int kSeparatedSteps = 3;
+constexpr double kSeparatedTurn = 0.1;
+// A step's largest growth factor, and its largest shift (times the tile's size).
+constexpr double kSeparatedGrowth = 1.25;
+constexpr double kSeparatedShift = 0.1;
 
 // A placed tile: its anchor on the surface (where the footprint's centroid lies), the surface
 // normal there, the direction of its local X axis, and its scale.
@@ -202,17 +220,7 @@ class SurfacePacker {
     Points sites = outline_sites(tiles);
     std::vector<int> counts(footprints_.size(), 0);
     for (const Tile& t : tiles) counts[size_t(t.source)] += 1;
-    std::vector<std::pair<double, Eigen::Index>> far;
-    {
-      const PointIndex<3> index(sites);
-      for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
-        uint32_t nearest;
-        double squared;
-        index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
-        far.emplace_back(-squared, s);
-      }
-    }
-    std::sort(far.begin(), far.end());
+    const std::vector<std::pair<double, Eigen::Index>> far = farthest_samples(sites);
     std::vector<Eigen::Vector3d> obstacles;
     for (Eigen::Index s = 0; s < sites.rows(); ++s) obstacles.push_back(sites.row(s).transpose());
     int inserted = 0;
@@ -257,6 +265,149 @@ class SurfacePacker {
     if (insert(trial, tiles[worst].fitted * 1.01, max_scale, 1, tiles[worst].source) == 1) tiles = std::move(trial);
   }
 
+  // Grows every tile against its neighbours' placed outlines, one after another (so that each sees
+  // the others' latest placement): it moves, turns and grows, within max_scale, to where its exact
+  // largest scale among them (star_fit.h) is largest. A tile's outline lies in its tangent plane,
+  // so when it keeps clear of the projections of its neighbours' outlines on that plane it keeps
+  // clear of them in space; each change is checked so at the tile's new place, hence every pair is
+  // apart as seen by the one of the two that changed last. First, each tile shrinks to what its
+  // neighbours leave it, then `sweeps` growth sweeps follow. With `as_many_as_fit` (no count), tiles
+  // may take another kind, those below min_scale go, and new tiles are inserted into the holes.
+  void compact(std::vector<Tile>& tiles, double min_scale, double max_scale, int sweeps, bool as_many_as_fit) {
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      progress_.check();
+      const double exact = exact_scale(tiles, t, tiles[t], tiles[t].source, tiles[t].scale, Move{});
+      tiles[t].scale = std::min(tiles[t].scale, exact);
+    }
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      for (size_t k = 0; k < tiles.size(); ++k) {
+        progress_.check();
+        // Forward and backward in turn, so that no side of a tile is always the first to grow.
+        grow(tiles, sweep % 2 ? tiles.size() - 1 - k : k, min_scale, max_scale, as_many_as_fit);
+      }
+      // Tiles that have not grown back to min_scale leave their room to the others.
+      if (as_many_as_fit && sweep > 0) {
+        tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }),
+                    tiles.end());
+        insert_exact(tiles, min_scale, max_scale);
+      }
+    }
+  }
+
+  // Moves tile t where its exact scale among its neighbours is largest, when its checked scale
+  // there is no smaller than its own; or, with `any_kind`, gives it the kind and place that cover
+  // most, when that is another kind that covers more than it does, at min_scale at least.
+  void grow(std::vector<Tile>& tiles, size_t t, double min_scale, double max_scale, bool any_kind) {
+    Tile& tile = tiles[t];
+    const auto covered = [&](int kind, double scale) {
+      return std::pow(std::min(scale, max_scale), 2) * footprints_[size_t(kind)].area;
+    };
+    double here = 0;
+    const Move own = compaction_move(tiles, t, tile, tile.source, max_scale, &here);
+    int best_kind = -1;
+    Move best;
+    for (int kind = 0; kind < int(footprints_.size()) && any_kind; ++kind) {
+      if (kind == tile.source) continue;
+      const Move move = compaction_move(tiles, t, tile, kind, max_scale);
+      if (move.scale >= min_scale && (best_kind < 0 || covered(kind, move.scale) > covered(best_kind, best.scale)))
+        best_kind = kind, best = move;
+    }
+    const double current = covered(tile.source, tile.scale);
+    if (best_kind >= 0 && covered(best_kind, best.scale) > std::max(current, covered(tile.source, own.scale)) * (1 + 1e-3)) {
+      const Tile other = moved(tiles, t, tile, best_kind, best, max_scale);
+      if (other.scale >= min_scale && covered(best_kind, other.scale) > current * (1 + 1e-3)) {
+        tile = other;
+        return;
+      }
+    }
+    if (!(own.scale > here * (1 + 1e-9))) return;
+    const Tile same = moved(tiles, t, tile, tile.source, own, max_scale);
+    if (same.scale >= tile.scale && same.fitted > here) tile = same;
+  }
+
+  // The move of a tile of kind `kind` at `tile`'s place to where its exact scale among the tiles
+  // other than `self` is largest: a pattern search, then linear-programming steps; `here`, when
+  // given, receives the exact scale where it is.
+  Move compaction_move(const std::vector<Tile>& tiles, size_t self, const Tile& tile, int kind, double max_scale,
+                       double* here = nullptr) const {
+    const double reach = kCompactionReach * footprints_[size_t(kind)].radius * max_scale;
+    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, self, tile, kind, max_scale, reach);
+    const std::vector<Eigen::Vector2d>& star = footprints_[size_t(kind)].star;
+    const auto scale_of = [&](const Move& move) {
+      if (move.offset.norm() > reach) return 0.0;
+      return std::min(star_scale(star, move.offset, move.turn, obstacles), kUnboundedScale * max_scale);
+    };
+    if (here) *here = scale_of(Move{});
+    return separated(kind, tile, search(kind, tile, scale_of), obstacles, scale_of);
+  }
+
+  // The tile of kind `kind` moved by `move`, at the exact scale (up to max_scale) that the tiles
+  // other than `self` leave it there.
+  Tile moved(const std::vector<Tile>& tiles, size_t self, const Tile& tile, int kind, const Move& move,
+             double max_scale) const {
+    Tile out = tile;
+    out.source = kind;
+    place(out, tile.anchor + move.offset.x() * tile.axis + move.offset.y() * tile.normal.cross(tile.axis), move.turn,
+          true);
+    out.fitted = exact_scale(tiles, self, out, kind, max_scale, Move{});
+    out.scale = std::min(out.fitted, max_scale);
+    return out;
+  }
+
+  // From the pattern search's move, linear-programming steps (star_fit.h's separated_growth) while
+  // they allow a larger exact scale: where the tile touches several neighbours, the pattern
+  // search's axis moves all shrink it, while a joint move of centre, turn and scale may not.
+  template <typename ScaleOf>
+  Move separated(int source, const Tile& tile, Move move, const std::vector<Obstacle>& obstacles,
+                 const ScaleOf& scale_of) const {
+    const TileFootprint& footprint = footprints_[size_t(source)];
+    for (int step = 0; step < kSeparatedSteps; ++step) {
+      PolygonPlacement from;
+      from.centre = move.offset;
+      from.turn = move.turn;
+      from.scale = move.scale;
+      const auto next = separated_growth(footprint.star, from, obstacles, kSeparatedGrowth * from.scale,
+                                         kSeparatedShift * from.scale * footprint.radius,
+                                         tile.aligned ? 0.0 : kSeparatedTurn);
+      if (!next) break;
+      Move candidate{next->centre, next->turn, 0};
+      candidate.scale = scale_of(candidate);
+      if (!(candidate.scale > move.scale * (1 + 1e-9))) break;
+      move = candidate;
+    }
+    return move;
+  }
+
+  // Inserts tiles at the surface samples farthest from every placed outline, of the kind that
+  // covers most there, where one fits at min_scale among the placed tiles (checked exactly).
+  void insert_exact(std::vector<Tile>& tiles, double min_scale, double max_scale) {
+    if (tiles.empty()) return;
+    Points outlines(Eigen::Index(tiles.size()) * kOutlineSites, 3);
+    for (size_t t = 0; t < tiles.size(); ++t) {
+      const std::vector<Eigen::Vector3d> points =
+          outline_points(tiles[t], footprints_[size_t(tiles[t].source)].outline_samples(kOutlineSites));
+      for (int k = 0; k < kOutlineSites; ++k)
+        outlines.row(Eigen::Index(t) * kOutlineSites + k) = points[size_t(k)].transpose();
+    }
+    const std::vector<std::pair<double, Eigen::Index>> far = farthest_samples(outlines);
+    const double least = std::pow(0.5 * min_scale * smallest_radius(), 2);
+    for (size_t c = 0; c < far.size() && c < kInsertionCandidates && -far[c].first >= least; ++c) {
+      progress_.check();
+      Tile start;
+      place(start, samples_.row(far[c].second).transpose(), random_.uniform() * 2 * M_PI);
+      Tile best;
+      double best_area = 0;
+      for (int kind = 0; kind < int(footprints_.size()); ++kind) {
+        const Move move = compaction_move(tiles, tiles.size(), start, kind, max_scale);
+        if (move.scale < min_scale) continue;
+        const Tile tile = moved(tiles, tiles.size(), start, kind, move, max_scale);
+        const double area = tile.scale * tile.scale * footprints_[size_t(kind)].area;
+        if (tile.scale >= min_scale && area > best_area) best = tile, best_area = area;
+      }
+      if (best_area > 0) tiles.push_back(best);
+    }
+  }
+
   PackResult result(const std::vector<Tile>& tiles, double unit) const {
     PackResult result;
     for (const Tile& t : tiles) result.instances.push_back(instance(t));
@@ -288,6 +439,20 @@ class SurfacePacker {
     double r = std::numeric_limits<double>::infinity();
     for (const TileFootprint& t : footprints_) r = std::min(r, t.radius);
     return r;
+  }
+
+  // The surface samples, farthest from every point first, as (−squared distance, sample).
+  std::vector<std::pair<double, Eigen::Index>> farthest_samples(const Points& points) const {
+    std::vector<std::pair<double, Eigen::Index>> far;
+    const PointIndex<3> index(points);
+    for (Eigen::Index s = 0; s < samples_.rows(); ++s) {
+      uint32_t nearest;
+      double squared;
+      index.nearest(samples_.row(s).data(), 1, &nearest, &squared);
+      far.emplace_back(-squared, s);
+    }
+    std::sort(far.begin(), far.end());
+    return far;
   }
 
   // Area-weighted random points on the surface, for the start and for finding empty places.
@@ -373,10 +538,16 @@ class SurfacePacker {
   }
 
   // Pattern search over the offset and, for a tile the direction field does not align, the turn,
-  // from where the tile is, for the largest scale.
+  // from where the tile is, for the largest scale among the chart's points.
   Move best_move(int source, const Tile& tile, const std::vector<Eigen::Vector2d>& points) const {
+    return search(source, tile, [&](const Move& move) { return scale_at(source, move, points); });
+  }
+
+  // Pattern search for the move with the largest `scale_of(move)` from where the tile is.
+  template <typename ScaleOf>
+  Move search(int source, const Tile& tile, const ScaleOf& scale_of) const {
     Move best;
-    best.scale = scale_at(source, best, points);
+    best.scale = scale_of(best);
     const double size = footprints_[size_t(source)].radius * std::max(best.scale, options_.min_scale * 0.25);
     double step = 0.2 * size, turn_step = 0.2;
     const bool turns = !tile.aligned;
@@ -388,13 +559,80 @@ class SurfacePacker {
           {best.offset, best.turn + turn_step, 0},                {best.offset, best.turn - turn_step, 0}};
       for (int c = 0; c < (turns ? 6 : 4); ++c) {
         Move candidate = candidates[c];
-        candidate.scale = scale_at(source, candidate, points);
+        candidate.scale = scale_of(candidate);
         ++evaluations;
         if (candidate.scale > best.scale * (1 + 1e-9)) best = candidate, improved = true;
       }
       if (!improved) step *= 0.5, turn_step *= 0.5;
     }
     return best;
+  }
+
+  // The footprint points placed on the tile's tangent plane, raised by `height` along its normal.
+  std::vector<Eigen::Vector3d> outline_points(const Tile& tile, const std::vector<Eigen::Vector2d>& points,
+                                              double height = 0) const {
+    const Eigen::Vector3d side = tile.normal.cross(tile.axis);
+    std::vector<Eigen::Vector3d> placed;
+    for (const Eigen::Vector2d& p : points)
+      placed.push_back(tile.anchor + tile.scale * (p.x() * tile.axis + p.y() * side + height * tile.normal));
+    return placed;
+  }
+
+  // The outlines of the tiles other than `self` that a tile of kind `source` at `at`, up to scale
+  // `cap` and moved by up to `reach`, might meet (by their bounding spheres), and the surface's
+  // boundary edges, projected on its tangent plane and grown by the gap (half of it at the
+  // boundary). Open obstacles (boundary edges, corner paths) bound nothing inside: a tile whose
+  // centre lies closer to one than the relief's height would not reach min_scale anyway.
+  std::vector<Obstacle> neighbour_obstacles(const std::vector<Tile>& tiles, size_t self, const Tile& at, int source,
+                                            double cap, double reach) const {
+    const double own = footprints_[size_t(source)].bound * cap + reach + options_.gap;
+    std::vector<Obstacle> neighbours, corners, boundary;
+    for (size_t j = 0; j < tiles.size(); ++j) {
+      if (j == self) continue;
+      const double extent = own + footprints_[size_t(tiles[j].source)].bound * tiles[j].scale;
+      if ((tiles[j].anchor - at.anchor).squaredNorm() >= extent * extent) continue;
+      // A tile with relief spans its outline swept from its lowest to its highest level: the
+      // outlines at both levels and the paths of their corners bound that (their convex hull, for
+      // a convex outline).
+      const TileFootprint& footprint = footprints_[size_t(tiles[j].source)];
+      Obstacle low, high;
+      low.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.low));
+      if (footprint.high > footprint.low) {
+        high.points = chart(at, outline_points(tiles[j], footprint.outline, footprint.high));
+        if (footprint.convex) {
+          low.points.insert(low.points.end(), high.points.begin(), high.points.end());
+          low.points = convex_hull(low.points);
+        } else {
+          for (size_t k = 0; k < low.points.size(); ++k) corners.push_back(Obstacle{{low.points[k], high.points[k]}, false});
+          neighbours.push_back(std::move(high));
+        }
+      }
+      neighbours.push_back(std::move(low));
+    }
+    for (const auto& [a, b] : boundary_edges_) {
+      const Eigen::Vector3d p = base_.V.row(a), q = base_.V.row(b);
+      if (std::min((p - at.anchor).norm(), (q - at.anchor).norm()) >= own + (q - p).norm()) continue;
+      Obstacle o;
+      o.points = chart(at, {p, q});
+      o.closed = false;
+      boundary.push_back(std::move(o));
+    }
+    if (options_.gap > 0) {
+      neighbours = grown(neighbours, options_.gap);
+      corners = grown(corners, options_.gap);
+      boundary = grown(boundary, 0.5 * options_.gap);
+    }
+    neighbours.insert(neighbours.end(), corners.begin(), corners.end());
+    neighbours.insert(neighbours.end(), boundary.begin(), boundary.end());
+    return neighbours;
+  }
+
+  // The exact largest scale of a tile of kind `source` placed as `at` and moved by `move`, among
+  // the tiles other than `self` (up to `cap`: farther tiles are left out).
+  double exact_scale(const std::vector<Tile>& tiles, size_t self, const Tile& at, int source, double cap,
+                     const Move& move) const {
+    const std::vector<Obstacle> obstacles = neighbour_obstacles(tiles, self, at, source, cap, move.offset.norm());
+    return star_scale(footprints_[size_t(source)].star, move.offset, move.turn, obstacles);
   }
 
   std::vector<Eigen::Vector3d> sites_of(const Tile& tile) const {
@@ -540,9 +778,19 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
       for (const Tile& t : placed) tightest = std::min(tightest, t.fitted);
       unit = std::min(unit, tightest / options.min_scale);
       for (Tile& t : placed) t.scale = std::min(t.fitted, options.max_scale * unit);
+      packer.compact(placed, options.min_scale * unit, options.max_scale * unit, kCompactionSweeps, false);
+      double smallest = std::numeric_limits<double>::infinity();
+      for (const Tile& t : placed) smallest = std::min(smallest, t.scale);
+      unit = std::min(unit, smallest / options.min_scale);
+      for (Tile& t : placed) t.scale = std::min(t.scale, options.max_scale * unit);
     } else {
-      packer.replace_or_remove(placed, options.min_scale, options.max_scale, placed.size());
+      // Tiles that their regions hold below min_scale may still reach it among their neighbours'
+      // outlines: compaction removes those that do not.
+      packer.replace_or_remove(placed, options.min_scale, options.max_scale, 0);
       for (Tile& t : placed) t.scale = std::min(t.fitted, options.max_scale);
+      packer.compact(placed, options.min_scale, options.max_scale, kCompactionSweeps, true);
+      placed.erase(std::remove_if(placed.begin(), placed.end(), [&](const Tile& t) { return t.scale < options.min_scale; }),
+                   placed.end());
     }
     if (placed.empty() || !(unit > 0))
       throw InputError("no tile fits on the surface" +
