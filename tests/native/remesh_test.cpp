@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <initializer_list>
 
 #include "tessa/features.h"
 #include "tessa/io.h"
@@ -21,6 +22,21 @@ RemeshResult remesh(const Mesh& mesh, long long vertices, int threads = 0, unsig
   options.seed = seed;
   Progress progress;
   return remesh_isotropic(mesh, options, progress);
+}
+
+// At each count, the remeshed `input` keeps its genus-0 parts and their boundary loops without
+// raising the count.
+void expect_kept_at_first_try(const Mesh& input, std::initializer_list<long long> counts, long long components,
+                              long long boundary_loops) {
+  for (const long long vertices : counts) {
+    const RemeshResult result = remesh(input, vertices);
+    const QualityReport q = test::quality_of(result.mesh);
+    EXPECT_TRUE(result.topology_kept) << vertices;
+    EXPECT_EQ(result.refinements, 0) << vertices;
+    EXPECT_EQ(q.components, components) << vertices;
+    EXPECT_EQ(q.boundary_loops, boundary_loops) << vertices;
+    EXPECT_EQ(q.genus, 0) << vertices;
+  }
 }
 
 TEST(Remesh, SphereKeepsTopologyAndShape) {
@@ -74,16 +90,7 @@ TEST(Remesh, ANestedPartKeepsItsRimNextToTheSocket) {
     const double a = 2 * M_PI * u, t = 1.2 * v;  // from the rim down a sphere of radius 0.95
     return Eigen::Vector3d(0.95 * std::cos(t) * std::cos(a), 0.95 * std::cos(t) * std::sin(a), -0.95 * std::sin(t));
   });
-  const Mesh input = test::disjoint_union({socket, band});
-  for (const long long vertices : {600, 1200, 2400}) {
-    const RemeshResult result = remesh(input, vertices);
-    const QualityReport q = test::quality_of(result.mesh);
-    EXPECT_TRUE(result.topology_kept) << vertices;
-    EXPECT_EQ(result.refinements, 0) << vertices;
-    EXPECT_EQ(q.components, 2) << vertices;
-    EXPECT_EQ(q.boundary_loops, 4) << vertices;
-    EXPECT_EQ(q.genus, 0) << vertices;
-  }
+  expect_kept_at_first_try(test::disjoint_union({socket, band}), {600, 1200, 2400}, 2, 4);
 }
 
 // Two spheres sharing one vertex: the input's faces meet there in two fans, and the remeshed
@@ -224,15 +231,7 @@ TEST(Features, SeedsOnAStraightCreaseAreEquallySpaced) {
 // two vertices: each eye keeps its open rim at every resolution.
 TEST(Remesh, SuzanneKeepsHerEyesApartAndOpen) {
   TESSA_SHARED_MESH_OR_SKIP(path, "suzanne.obj");
-  const Mesh input = read_mesh(path);
-  for (const long long vertices : {1000, 2000, 4000, 10000}) {
-    const RemeshResult result = remesh(input, vertices);
-    const QualityReport q = test::quality_of(result.mesh);
-    EXPECT_TRUE(result.topology_kept) << vertices;
-    EXPECT_EQ(q.components, 3) << vertices;
-    EXPECT_EQ(q.boundary_loops, 4) << vertices;
-    EXPECT_EQ(q.genus, 0) << vertices;
-  }
+  expect_kept_at_first_try(read_mesh(path), {1000, 2000, 4000, 10000}, 3, 4);
 }
 
 TEST(Remesh, SharedMeshesKeepTheirTopology) {
