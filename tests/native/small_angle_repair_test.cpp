@@ -120,6 +120,32 @@ TEST(SmallAngleRepair, SliverOfAFreeVertexIsRemoved) {
   EXPECT_EQ(boundary_loops(F).front().size(), 16u);
 }
 
+// A fixed boundary vertex 0.02 below the edge its neighbours share with the triangle above, a crease
+// (no flip): its only triangle is a flat sliver (an angle of 177.7°). Within max_distance of that
+// edge it goes; farther, the boundary stays as it is.
+TEST(SmallAngleRepair, SliverAlongTheBoundaryIsTrimmedWithinMaxDistance) {
+  const Mesh ear = test::mesh_of({{0, 0, 0}, {2, 0, 0}, {1, 1.5, 0}, {1, -0.02, 0}}, {{0, 1, 2}, {1, 0, 3}});
+  for (const double max_distance : {0.05, 0.01}) {
+    Eigen::MatrixXd V = ear.V;
+    Eigen::MatrixXi F = ear.F;
+    std::vector<char> fixed(size_t(V.rows()), 1);
+    SmallAngleOptions options;
+    options.max_distance = max_distance;
+    Progress progress;
+    auto crease = [](int a, int b) { return std::min(a, b) == 0 && std::max(a, b) == 1; };
+    const SmallAngleResult result = repair_small_angles(V, F, fixed, crease, onto_plane, options, progress);
+    if (max_distance > 0.02) {
+      ASSERT_EQ(F.rows(), 1);
+      EXPECT_EQ(F.row(0), Eigen::RowVector3i(0, 1, 2));
+      EXPECT_EQ(result.remaining, 0);
+    } else {
+      EXPECT_EQ(F.rows(), 2);
+      EXPECT_EQ(result.remaining, 1);
+    }
+    EXPECT_TRUE(V == ear.V);
+  }
+}
+
 TEST(SmallAngleRepair, LockedEdgesAndFixedVerticesStay) {
   const Mesh disc = fan_disc(16);
   Eigen::MatrixXd V = disc.V;

@@ -46,7 +46,9 @@ struct SmallAngleResult {
 // moved; it grows with V for the vertices of splits, which are free); `locked(a, b)` for edges that
 // must stay (creases); `project(v, p)` maps a new position p of vertex v onto the surface.
 // Boundary edges stay, and boundary vertices are never collapsed (free ones may move, as in the
-// smoothing). Collapsed vertices are left in V, unreferenced.
+// smoothing), but for one whose only triangle is a sliver lying along the boundary, within
+// max_distance of its opposite edge: that triangle is removed. Collapsed vertices are left in V,
+// unreferenced.
 SmallAngleResult repair_small_angles(Eigen::MatrixXd& V, Eigen::MatrixXi& F, std::vector<char>& fixed,
                                      const std::function<bool(int a, int b)>& locked,
                                      const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project,

@@ -147,6 +147,7 @@ class Repair {
     return triangles;
   }
   bool collapse_shortest_edge(int f, std::vector<char>& alive);
+  bool trim_ear(int f, std::vector<char>& alive);
   // Moves v when that improves the score of its one-ring; returns that score.
   Score move_to_best_ring(int v);
 
@@ -282,16 +283,38 @@ bool Repair::collapse_shortest_edge(int f, std::vector<char>& alive) {
   return true;
 }
 
+// A boundary vertex whose only face is f, lying within max_distance of the edge its two neighbours
+// share with another face: f is a sliver along the boundary (an angle near 180° there) that no flip,
+// move or split can mend. Collapsing the vertex into that edge removes f and moves the boundary by
+// no more than the vertex's distance to the edge.
+bool Repair::trim_ear(int f, std::vector<char>& alive) {
+  for (int k = 0; k < 3; ++k) {
+    const int m = F_(f, k), a = F_(f, (k + 1) % 3), b = F_(f, (k + 2) % 3);
+    int faces_of_m = 0, faces_of_ab = 0;
+    for (int g : around_[m]) faces_of_m += alive[g];
+    for (int g : around_[a])
+      if (alive[g] && (F_(g, 0) == b || F_(g, 1) == b || F_(g, 2) == b)) ++faces_of_ab;
+    if (faces_of_m != 1 || faces_of_ab != 2) continue;
+    const Eigen::Vector3d p = point(V_, m), from = point(V_, a), along = point(V_, b) - from;
+    const double t = std::clamp((p - from).dot(along) / std::max(along.squaredNorm(), 1e-300), 0.0, 1.0);
+    if ((from + t * along - p).norm() > options_.max_distance) continue;
+    alive[f] = 0;
+    around_[m].clear();
+    return true;
+  }
+  return false;
+}
+
 int Repair::collapses(const std::vector<int>& bad, Progress& progress) {
   index_faces();
   std::vector<char> alive(size_t(F_.rows()), 1);
   int collapsed = 0;
   for (int f : bad) {
     progress.check();
-    if (alive[f] && score(triangle(f)).bad() && collapse_shortest_edge(f, alive)) ++collapsed;
+    if (alive[f] && score(triangle(f)).bad() && (trim_ear(f, alive) || collapse_shortest_edge(f, alive))) ++collapsed;
   }
   if (collapsed == 0) return 0;
-  Eigen::MatrixXi kept(F_.rows() - 2 * collapsed, 3);
+  Eigen::MatrixXi kept(std::count(alive.begin(), alive.end(), 1), 3);
   Eigen::Index row = 0;
   for (Eigen::Index f = 0; f < F_.rows(); ++f)
     if (alive[f]) kept.row(row++) = F_.row(f);
