@@ -27,7 +27,7 @@ RemeshResult remesh(const Mesh& mesh, long long vertices, int threads = 0, unsig
 // At each count, the remeshed `input` keeps its genus-0 parts and their boundary loops without
 // raising the count.
 void expect_kept_at_first_try(const Mesh& input, std::initializer_list<long long> counts, long long components,
-                              long long boundary_loops) {
+                              long long boundary_loops, double min_angle_deg = 0) {
   for (const long long vertices : counts) {
     const RemeshResult result = remesh(input, vertices);
     const QualityReport q = test::quality_of(result.mesh);
@@ -36,6 +36,7 @@ void expect_kept_at_first_try(const Mesh& input, std::initializer_list<long long
     EXPECT_EQ(q.components, components) << vertices;
     EXPECT_EQ(q.boundary_loops, boundary_loops) << vertices;
     EXPECT_EQ(q.genus, 0) << vertices;
+    EXPECT_GE(q.min_angle_deg, min_angle_deg) << vertices;
   }
 }
 
@@ -228,10 +229,11 @@ TEST(Features, SeedsOnAStraightCreaseAreEquallySpaced) {
 }
 
 // Suzanne's eyes are parts of their own whose rims sit in the head's sockets and touch the head at
-// two vertices: each eye keeps its open rim at every resolution.
+// two vertices: each eye keeps its open rim at every resolution, without the flat sliver along it
+// that once came out where a rim meets the head (0.4° at 1,000 vertices).
 TEST(Remesh, SuzanneKeepsHerEyesApartAndOpen) {
   TESSA_SHARED_MESH_OR_SKIP(path, "suzanne.obj");
-  expect_kept_at_first_try(read_mesh(path), {1000, 2000, 4000, 10000}, 3, 4);
+  expect_kept_at_first_try(read_mesh(path), {1000, 2000, 4000, 10000}, 3, 4, 10);
 }
 
 TEST(Remesh, SharedMeshesKeepTheirTopology) {
