@@ -121,6 +121,26 @@ TEST(MeshRepair, ALoopWithOneAnchorIsFilledWhole) {
     EXPECT_TRUE(F(f, 0) != F(f, 1) && F(f, 1) != F(f, 2) && F(f, 2) != F(f, 0)) << f;
 }
 
+// A disc, a tetrahedron (4 vertices, closed), an icosahedron (12) and a cut-open tetrahedron (4, open):
+// only closed parts of at most 8 vertices go, smallest first, and only while there are too many.
+TEST(MeshRepair, ExtraClosedBubblesAreDropped) {
+  const Mesh tetrahedron = test::mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+  Mesh open_tetrahedron = tetrahedron;
+  open_tetrahedron.F.conservativeResize(3, 3);
+  const Mesh all = test::disjoint_union({test::unit_square_grid(3), test::translated(tetrahedron, {3, 0, 0}),
+                                         test::translated(test::icosphere(0), {6, 0, 0}),
+                                         test::translated(open_tetrahedron, {9, 0, 0})});
+  const int tetrahedron_start = int(test::unit_square_grid(3).V.rows());  // its vertices follow the disc's
+  const Eigen::MatrixXi three = drop_extra_closed_components(all.F, 3, 8);
+  EXPECT_EQ(three.rows(), all.F.rows() - 4);
+  EXPECT_EQ(mesh_topology(three, all.V.rows()).components, 3);
+  for (Eigen::Index f = 0; f < three.rows(); ++f)
+    EXPECT_FALSE(three(f, 0) >= tetrahedron_start && three(f, 0) < tetrahedron_start + 4) << f;
+  EXPECT_EQ(drop_extra_closed_components(all.F, 2, 8).rows(), all.F.rows() - 4);  // the icosahedron has 12
+  EXPECT_EQ(drop_extra_closed_components(all.F, 2, 12).rows(), all.F.rows() - 4 - 20);
+  EXPECT_EQ(drop_extra_closed_components(all.F, 4, 8).rows(), all.F.rows());
+}
+
 TEST(Topology, Annulus) {
   const Topology t = topology_of(test::annulus(16, 3));
   EXPECT_EQ(t.boundary_edges, 32);

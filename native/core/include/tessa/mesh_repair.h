@@ -22,6 +22,12 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
                                    const std::function<bool(int a, int b)>& keep,
                                    const std::function<bool(int v)>& anchor);
 
+// Removes closed components of at most `max_vertices` vertices, smallest first (ties: the later
+// faces first), while there are more than `components` components. A dual construction closes a
+// sheet that came apart at a single vertex into such a bubble, where the surface it stands for is
+// already covered by its neighbours.
+Eigen::MatrixXi drop_extra_closed_components(const Eigen::MatrixXi& F, long long components, long long max_vertices);
+
 // Gives each fan of faces around a vertex its own copy of the vertex, so that surfaces touching at a
 // point come apart; every copy then moves 1% of the way to its fan's centre, so that no two
 // vertices share a position. Returns the vertex each vertex copies (the first V.rows() themselves).

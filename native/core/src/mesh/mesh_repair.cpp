@@ -8,6 +8,7 @@
 
 #include "tessa/quality.h"
 #include "tessa/topology.h"
+#include "tessa/union_find.h"
 
 namespace tessa {
 namespace {
@@ -45,6 +46,48 @@ Eigen::MatrixXi remove_nonmanifold_faces(const Eigen::MatrixXi& F) {
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     if (kept[f]) out.row(row++) = F.row(f);
   return out;
+}
+
+Eigen::MatrixXi drop_extra_closed_components(const Eigen::MatrixXi& F, long long components, long long max_vertices) {
+  const int n = F.size() ? F.maxCoeff() + 1 : 0;
+  UnionFind sets{size_t(n)};
+  std::unordered_map<uint64_t, int> edge_faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      sets.unite(F(f, k), F(f, (k + 1) % 3));
+      ++edge_faces[undirected(F(f, k), F(f, (k + 1) % 3))];
+    }
+  struct Component {
+    long long vertices = 0;
+    bool closed = true;
+    Eigen::Index last_face = -1;
+  };
+  std::unordered_map<int, Component> parts;
+  std::vector<char> used(size_t(n), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      Component& c = parts[sets.find(F(f, k))];
+      if (!used[size_t(F(f, k))]) used[size_t(F(f, k))] = 1, ++c.vertices;
+      c.closed = c.closed && edge_faces[undirected(F(f, k), F(f, (k + 1) % 3))] == 2;
+      c.last_face = f;
+    }
+  std::vector<std::pair<int, Component>> bubbles;
+  for (const auto& [root, c] : parts)
+    if (c.closed && c.vertices <= max_vertices) bubbles.emplace_back(root, c);
+  std::sort(bubbles.begin(), bubbles.end(), [](const auto& a, const auto& b) {
+    return a.second.vertices != b.second.vertices ? a.second.vertices < b.second.vertices
+                                                  : a.second.last_face > b.second.last_face;
+  });
+  std::unordered_set<int> dropped;
+  for (size_t i = 0; i < bubbles.size() && (long long)(parts.size() - dropped.size()) > components; ++i)
+    dropped.insert(bubbles[i].first);
+  if (dropped.empty()) return F;
+  Eigen::MatrixXi kept(F.rows(), 3);
+  Eigen::Index rows = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (!dropped.count(sets.find(F(f, 0)))) kept.row(rows++) = F.row(f);
+  kept.conservativeResize(rows, 3);
+  return kept;
 }
 
 Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,

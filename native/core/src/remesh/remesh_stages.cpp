@@ -20,6 +20,9 @@ namespace {
 
 // Free seeds nearer to a feature curve than this fraction of its local spacing are dropped.
 constexpr double kCurveClearance = 0.4;
+// Closed components of at most this many vertices beyond the input's count are bubbles of the dual
+// (a sheet split off at a vertex and closed), not parts of the surface.
+constexpr long long kBubbleVertices = 8;
 
 uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -481,7 +484,7 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
     out.F = fill_boundary_gaps(
         out.V, out.F, [&](int a, int b) { return boundary.count(edge_key(a, b)) > 0; },
         [&](int v) { return on_boundary[v] != 0; });
-  out.F = remove_nonmanifold_faces(out.F);
+  out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, kBubbleVertices);
   recover_edges(out.V, out.F, extracted.feature_edges);
   require_faces(out.F, count);
   return extracted;
