@@ -261,6 +261,23 @@ TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
   }
 }
 
+// At a fixed scale no tile grows into the room between the tiles: only the tiles that the
+// compaction phase inserts into the holes (at the places no tile covers, each kind at several
+// turns) fill it. Irregular quadrilaterals of circumradius 0.12 then number more than 263 on the
+// sphere (261 when the insertion tries the places farthest from every outline, mostly tile
+// centres), and no two meet even shrunk by a millionth of their size.
+TEST(PackOnSurface, InsertsTilesIntoTheHoles) {
+  const std::vector<Mesh> tiles{flat_polygon({0, 70, 170, 260}, {0.12, 0.12, 0.12, 0.12})};
+  SurfacePackingOptions options;
+  options.iterations = 12;
+  options.min_scale = options.max_scale = 1;
+  Progress progress;
+  const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
+  EXPECT_GT(result.instances.size(), 263u);
+  EXPECT_EQ(overlapping_pairs(tiles, result, 1e-6), 0);
+  for (const PackInstance& instance : result.instances) EXPECT_NEAR(instance_scale(instance), 1, 1e-12);
+}
+
 TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
   const std::vector<Mesh> tiles{prism(4, 1.0, 0.05), prism(6, 0.8, 0.05)};
   SurfacePackingOptions options;

@@ -42,6 +42,9 @@ using Points = RestrictedVoronoiDiagram<3>::Points;
 
 constexpr int kOutlineSites = 32;      // sites on each tile's outline
 constexpr int kSearchEvaluations = 60; // scale evaluations of one tile's pattern search
+// Without a count, the start has as many tiles at the mean size as would cover this much of the
+// surface: a dense start leaves fewer tiles at the largest scale, whose room no other tile takes.
+constexpr double kStartCoverage = 0.9;
 // Principal directions of a field this anisotropic or more align tiles (curvature.h's measure).
 constexpr double kAligningAnisotropy = 0.2;
 // Compaction: how far a tile may move in one growth step (times its largest size), the scale
@@ -49,6 +52,8 @@ constexpr double kAligningAnisotropy = 0.2;
 constexpr double kCompactionReach = 0.5;
 constexpr double kUnboundedScale = 4;
 constexpr size_t kInsertionCandidates = 200;
+constexpr int kInsertionTurns = 3;   // turns tried for each kind at an insertion candidate
+constexpr int kCoveringTiles = 8;    // nearest tiles checked for covering a sample
 constexpr int kCompactionSweeps = 8;
 // Linear-programming steps after each pattern search, and their largest turn (radians).
 constexpr int kSeparatedSteps = 3;
@@ -279,6 +284,7 @@ class SurfacePacker {
       const double exact = exact_scale(tiles, t, tiles[t], tiles[t].source, tiles[t].scale, Move{});
       tiles[t].scale = std::min(tiles[t].scale, exact);
     }
+    bool holes_take_tiles = true;
     for (int sweep = 0; sweep < sweeps; ++sweep) {
       for (size_t k = 0; k < tiles.size(); ++k) {
         progress_.check();
@@ -287,9 +293,11 @@ class SurfacePacker {
       }
       // Tiles that have not grown back to min_scale leave their room to the others.
       if (as_many_as_fit && sweep > 0) {
+        const size_t before = tiles.size();
         tiles.erase(std::remove_if(tiles.begin(), tiles.end(), [&](const Tile& x) { return x.scale < min_scale; }),
                     tiles.end());
-        insert_exact(tiles, min_scale, max_scale);
+        // Once the holes take no tile, growth rarely opens one: only a removed tile's room is new.
+        if (holes_take_tiles || tiles.size() < before) holes_take_tiles = insert_exact(tiles, min_scale, max_scale) > 0;
       }
     }
   }
@@ -378,34 +386,74 @@ class SurfacePacker {
     return move;
   }
 
-  // Inserts tiles at the surface samples farthest from every placed outline, of the kind that
-  // covers most there, where one fits at min_scale among the placed tiles (checked exactly).
-  void insert_exact(std::vector<Tile>& tiles, double min_scale, double max_scale) {
-    if (tiles.empty()) return;
-    Points outlines(Eigen::Index(tiles.size()) * kOutlineSites, 3);
+  // Inserts tiles into the holes between the placed ones: at the surface samples that no tile
+  // covers, farthest from every placed outline first, each kind is started at several turns and
+  // grown there among the placed tiles (checked exactly); the one that covers most is kept when it
+  // reaches min_scale; returns how many. Samples inside a placed tile are no holes, though their
+  // distance to the outlines is as large as a hole's.
+  int insert_exact(std::vector<Tile>& tiles, double min_scale, double max_scale) {
+    if (tiles.empty()) return 0;
+    Points outlines(Eigen::Index(tiles.size()) * kOutlineSites, 3), anchors(Eigen::Index(tiles.size()), 3);
     for (size_t t = 0; t < tiles.size(); ++t) {
       const std::vector<Eigen::Vector3d> points =
           outline_points(tiles[t], footprints_[size_t(tiles[t].source)].outline_samples(kOutlineSites));
       for (int k = 0; k < kOutlineSites; ++k)
         outlines.row(Eigen::Index(t) * kOutlineSites + k) = points[size_t(k)].transpose();
+      anchors.row(Eigen::Index(t)) = tiles[t].anchor.transpose();
     }
+    const PointIndex<3> near_anchor(anchors);
+    const size_t placed = tiles.size();
+    const auto covered = [&](const Eigen::Vector3d& p) {
+      uint32_t nearest[kCoveringTiles];
+      double squared[kCoveringTiles];
+      const int found = near_anchor.nearest(p.data(), kCoveringTiles, nearest, squared);
+      for (int k = 0; k < found; ++k)
+        if (covers(tiles[nearest[k]], p)) return true;
+      for (size_t t = placed; t < tiles.size(); ++t)
+        if (covers(tiles[t], p)) return true;
+      return false;
+    };
     const std::vector<std::pair<double, Eigen::Index>> far = farthest_samples(outlines);
     const double least = std::pow(0.5 * min_scale * smallest_radius(), 2);
-    for (size_t c = 0; c < far.size() && c < kInsertionCandidates && -far[c].first >= least; ++c) {
+    // A hole where no tile fits is tried once, not at each of its samples.
+    std::vector<Eigen::Vector3d> failed;
+    const auto near_failed = [&](const Eigen::Vector3d& p) {
+      for (const Eigen::Vector3d& q : failed)
+        if ((q - p).squaredNorm() < least) return true;
+      return false;
+    };
+    size_t tried = 0;
+    int inserted = 0;
+    for (size_t c = 0; c < far.size() && tried < kInsertionCandidates && -far[c].first >= least; ++c) {
       progress_.check();
-      Tile start;
-      place(start, samples_.row(far[c].second).transpose(), random_.uniform() * 2 * M_PI);
+      const Eigen::Vector3d at = samples_.row(far[c].second).transpose();
+      if (covered(at) || near_failed(at)) continue;
+      ++tried;
+      const double turn = random_.uniform() * 2 * M_PI;
       Tile best;
       double best_area = 0;
-      for (int kind = 0; kind < int(footprints_.size()); ++kind) {
-        const Move move = compaction_move(tiles, tiles.size(), start, kind, max_scale);
-        if (move.scale < min_scale) continue;
-        const Tile tile = moved(tiles, tiles.size(), start, kind, move, max_scale);
-        const double area = tile.scale * tile.scale * footprints_[size_t(kind)].area;
-        if (tile.scale >= min_scale && area > best_area) best = tile, best_area = area;
-      }
-      if (best_area > 0) tiles.push_back(best);
+      for (int kind = 0; kind < int(footprints_.size()); ++kind)
+        for (int k = 0; k < kInsertionTurns; ++k) {
+          Tile start;
+          place(start, at, turn + 2 * M_PI * k / kInsertionTurns);
+          const Move move = compaction_move(tiles, tiles.size(), start, kind, max_scale);
+          if (move.scale < min_scale) continue;
+          const Tile tile = moved(tiles, tiles.size(), start, kind, move, max_scale);
+          const double area = tile.scale * tile.scale * footprints_[size_t(kind)].area;
+          if (tile.scale >= min_scale && area > best_area) best = tile, best_area = area;
+        }
+      if (best_area > 0) tiles.push_back(best), ++inserted;
+      else failed.push_back(at);
     }
+    return inserted;
+  }
+
+  // Whether p lies on the tile: over its outline, in its tangent plane, and nearer to that plane
+  // than the tile's size.
+  bool covers(const Tile& tile, const Eigen::Vector3d& p) const {
+    const TileFootprint& footprint = footprints_[size_t(tile.source)];
+    if (!(tile.scale > 0) || std::abs((p - tile.anchor).dot(tile.normal)) > footprint.radius * tile.scale) return false;
+    return inside(footprint.outline, chart(tile, {p}).front() / tile.scale);
   }
 
   PackResult result(const std::vector<Tile>& tiles, double unit) const {
@@ -745,7 +793,7 @@ PackResult pack_on_surface(const Mesh& base, const std::vector<Mesh>& tiles, con
                        " at the smallest scale, the surface " + std::to_string(packer.area()));
     const double mid = 0.5 * (options.min_scale + options.max_scale);
     // With a count the tiles' sizes are relative to a unit that the fits grow; without, absolute.
-    const int count = counted ? options.count : std::max(1, int(0.8 * packer.area() / (mean_area * mid * mid)));
+    const int count = counted ? options.count : std::max(1, int(kStartCoverage * packer.area() / (mean_area * mid * mid)));
     double unit = counted ? std::sqrt(0.3 * packer.area() / (count * mean_area)) / mid : 1.0;
     std::vector<Tile> placed = packer.initial_tiles(count, 0.5 * options.min_scale * unit);
     int iterations = 0;

@@ -37,17 +37,6 @@ double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, cons
   return (a + t * e - p).norm();
 }
 
-// Crossing-number test of p against a closed polyline (either orientation).
-bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (size_t k = 0, j = polygon.size() - 1; k < polygon.size(); j = k++) {
-    const Eigen::Vector2d &a = polygon[k], &b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      in = !in;
-  }
-  return in;
-}
-
 // Whether the closed polyline or segment is convex.
 bool convex(const Obstacle& obstacle) {
   return obstacle.points.size() < 3 || (obstacle.closed && is_convex(obstacle.points));
@@ -191,6 +180,16 @@ std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clear
     }
   }
   return out;
+}
+
+bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (size_t k = 0, j = polygon.size() - 1; k < polygon.size(); j = k++) {
+    const Eigen::Vector2d &a = polygon[k], &b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+      in = !in;
+  }
+  return in;
 }
 
 bool is_convex(const std::vector<Eigen::Vector2d>& p) {

@@ -49,6 +49,9 @@ std::optional<PolygonPlacement> separated_growth(const std::vector<Eigen::Vector
 // contains every point within `clearance` of the obstacle), all closed.
 std::vector<Obstacle> grown(const std::vector<Obstacle>& obstacles, double clearance);
 
+// Whether p lies inside the closed polygon (either orientation; crossing-number test).
+bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
 // Whether the closed polygon (either orientation) is convex.
 bool is_convex(const std::vector<Eigen::Vector2d>& polygon);
 
