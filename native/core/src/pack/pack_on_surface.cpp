@@ -44,7 +44,7 @@ constexpr int kOutlineSites = 32;      // sites on each tile's outline
 constexpr int kSearchEvaluations = 60; // scale evaluations of one tile's pattern search
 // Without a count, the start has as many tiles at the mean size as would cover this much of the
 // surface: a dense start leaves fewer tiles at the largest scale, whose room no other tile takes.
-constexpr double kStartCoverage = 0.9;
+constexpr double kStartCoverage = 0.85;
 // Principal directions of a field this anisotropic or more align tiles (curvature.h's measure).
 constexpr double kAligningAnisotropy = 0.2;
 // Compaction: how far a tile may move in one growth step (times its largest size), the scale
