@@ -87,6 +87,13 @@ Mesh flat_polygon(const std::vector<double>& degrees, const std::vector<double>&
   return test::mesh_of(V, F);
 }
 
+// Whether every vertex of the placed mesh lies in the unit cube.
+bool inside_unit_cube(const Mesh& mesh, const PackInstance& instance) {
+  const Eigen::MatrixXd V = (instance.matrix.topLeftCorner<3, 3>() * mesh.V.transpose()).colwise() +
+                            instance.matrix.topRightCorner<3, 1>();
+  return V.minCoeff() >= -1e-9 && V.maxCoeff() <= 1 + 1e-9;
+}
+
 double instance_scale(const PackInstance& instance) { return instance.matrix.topLeftCorner<3, 3>().col(0).norm(); }
 
 TEST(PackInContainer, CountedSpheresDoNotOverlapAndStayInside) {
@@ -101,15 +108,15 @@ TEST(PackInContainer, CountedSpheresDoNotOverlapAndStayInside) {
   for (const PackInstance& instance : result.instances) {
     EXPECT_EQ(instance.source, 0);
     EXPECT_NEAR(instance_scale(instance), result.scale, 1e-9);
-    const Eigen::MatrixXd V = (instance.matrix.topLeftCorner<3, 3>() * objects[0].V.transpose()).colwise() +
-                              instance.matrix.topRightCorner<3, 1>();
-    EXPECT_GE(V.minCoeff(), -1e-9);
-    EXPECT_LE(V.maxCoeff(), 1 + 1e-9);
+    EXPECT_TRUE(inside_unit_cube(objects[0], instance));
   }
-  // Eight equal spheres fill at most a 2×2×2 grid (π/6 ≈ 52%); an icosphere has 83% of its
-  // sphere's volume. A good packing gets close to that grid.
+  // Eight equal spheres fill at most a 2×2×2 grid, so the icospheres' inscribed spheres (radius
+  // 0.934 of the circumscribed one) have radius at most 1/4, and the icospheres (3.659 of volume
+  // at circumradius 1) fill at most 8 · 3.659 · (0.25 / 0.934)³ = 56.1% of the cube. A good packing
+  // gets close to the grid of their circumscribed spheres (45.7%), and beyond it once compressed on
+  // their own faces.
   EXPECT_GT(result.coverage, 0.35);
-  EXPECT_LT(result.coverage, 0.524);
+  EXPECT_LT(result.coverage, 0.561);
 }
 
 TEST(PackInContainer, DrawsEvenlyAndKeepsTheGap) {
@@ -146,6 +153,26 @@ TEST(PackInContainer, AsManyAsFitAtFullSize) {
   EXPECT_EQ(result.scale, 1);
   for (const PackInstance& instance : result.instances) EXPECT_NEAR(instance_scale(instance), 1, 1e-12);
   EXPECT_EQ(overlapping_pairs(objects, result), 0);
+}
+
+TEST(PackInContainer, CompressionInterlocksRings) {
+  // Thin rings (tube radius a quarter of the ring's): their convex hulls are discs five times their
+  // volume, so the partition phase alone, which packs hulls, leaves them loose; compressed on their
+  // own shapes they thread through each other's holes.
+  const std::vector<Mesh> objects{test::torus(24, 8)};
+  ContainerPackingOptions options;
+  options.count = 6;
+  options.iterations = 30;
+  Progress progress;
+  options.compression_sweeps = 0;
+  const PackResult hulls = pack_in_container(unit_cube(), objects, options, progress);
+  options.compression_sweeps = 1000;
+  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  ASSERT_EQ(result.instances.size(), 6u);
+  EXPECT_EQ(overlapping_pairs(objects, result, 0.0), 0);
+  for (const PackInstance& instance : result.instances) EXPECT_TRUE(inside_unit_cube(objects[0], instance));
+  EXPECT_GT(result.coverage, 0.112);
+  EXPECT_LT(hulls.coverage, 0.112);
 }
 
 // Runs `pack` twice, with blocks kept alive in between so that the second run's allocations land

@@ -71,6 +71,10 @@ struct ContainerPackingOptions {
   double gap = 0;         // space between objects and to the container's walls
   int iterations = 150;   // partition-and-fit iterations
   bool rotate = true;     // free 3D rotation; false keeps the objects' orientation
+  // Hard-particle Monte Carlo sweeps on the objects' own shapes after the partition phase, at most
+  // (0: none): lets non-convex objects interlock. Runs when the container is convex and every
+  // object closed.
+  int compression_sweeps = 3000;
   unsigned seed = 1;
   int threads = 0;        // 0: all cores
   LayoutCallback on_layout;  // empty: none

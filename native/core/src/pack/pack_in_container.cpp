@@ -24,9 +24,11 @@
 #include <numeric>
 
 #include "convex_fit.h"
+#include "hard_particle_compression.h"
 #include "linear_program.h"
 #include "lloyd.h"
 #include "random.h"
+#include "solid_shape.h"
 #include "tessa/errors.h"
 #include "tessa/nearest_neighbors.h"
 #include "tessa/pack.h"
@@ -44,6 +46,9 @@ using Points = PointIndex<3>::Points;
 constexpr int kNeighbours = 24;
 // Largest turn of an object per iteration, in radians.
 constexpr double kMaxTurn = 0.2;
+// The partition phase's layout shrinks by this fraction before the compression, so that no two
+// objects touch: each hull then lies strictly inside its convex cell.
+constexpr double kCompressionShrink = 1e-3;
 
 // The container as the fitting sees it: the half-spaces of its convex hull and, when it is not
 // convex, points on its surface that the objects keep clear of, and an inside test.
@@ -511,15 +516,52 @@ PackResult packing_result(const Layout& layout, const std::vector<ConvexShape>& 
   return result;
 }
 
+Layout layout_of(const std::vector<PlacedObject>& objects, double scale) {
+  Layout layout;
+  for (const PlacedObject& object : objects) {
+    layout.instances.push_back({object.source, object.at});
+    layout.instances.back().at.scale = scale;
+  }
+  layout.scale = scale;
+  return layout;
+}
+
+// The layout after hard-particle compression on the objects' own shapes (`solids`), up to the
+// target scale; the given one when the compression does not grow it.
+Layout compressed(const Layout& layout, const Container& container, const std::vector<ConvexShape>& shapes,
+                  const std::vector<SolidShape>& solids, const ContainerPackingOptions& options, double target,
+                  Progress& progress) {
+  if (!(layout.scale < target)) return layout;
+  std::vector<PlacedObject> objects;
+  for (const Instance& instance : layout.instances) objects.push_back({instance.source, instance.at});
+  CompressionOptions compression;
+  compression.gap = options.gap;
+  compression.target_scale = target;
+  compression.sweeps = options.compression_sweeps;
+  compression.rotate = options.rotate;
+  compression.seed = options.seed;
+  auto show = [&](const std::vector<PlacedObject>& shown, double scale) {
+    if (options.on_layout) options.on_layout(packing_result(layout_of(shown, scale), shapes, container.volume));
+  };
+  const double scale = compress_packing(objects, layout.scale * (1 - kCompressionShrink), solids, shapes,
+                                        container.walls, compression, progress, show);
+  if (!(scale > layout.scale)) return layout;
+  show(objects, scale);
+  return layout_of(objects, scale);
+}
+
 // `count` objects at the largest common scale: two starts, a Lloyd-spread one and a lattice one,
-// each fitted cell by cell and then compacted jointly; the better one wins. Adds the iterations run
-// to `iterations`.
+// each fitted cell by cell and then compacted jointly; the better one wins, and is compressed on
+// the objects' own shapes when `solids` holds them (up to `target`). Adds the iterations run to
+// `iterations`.
 Layout pack_counted(const Container& container, const std::vector<ConvexShape>& shapes,
-                    const ContainerPackingOptions& options, int count, Progress& progress, int& iterations) {
+                    const std::vector<SolidShape>& solids, const ContainerPackingOptions& options, int count,
+                    double target, Progress& progress, int& iterations) {
   ContainerPacker packer(container, shapes, options, progress);
   Layout best;
+  const double partition_share = solids.empty() ? 1.0 : 0.6;
   for (int start = 0; start < 2; ++start) {
-    const auto phase = progress.phase(0.5 * start, 0.5 * (start + 1));
+    const auto phase = progress.phase(0.5 * partition_share * start, 0.5 * partition_share * (start + 1));
     Layout layout = start == 0 ? packer.initial_layout(count) : packer.lattice_layout(count);
     Layout start_best;
     const int first = packer.iterations();
@@ -547,7 +589,9 @@ Layout pack_counted(const Container& container, const std::vector<ConvexShape>& 
     if (start_best.scale > best.scale) best = start_best;
   }
   iterations += packer.iterations();
-  return best;
+  if (solids.empty() || !(best.scale > 0)) return best;
+  const auto phase = progress.phase(partition_share, 1);
+  return compressed(best, container, shapes, solids, options, target, progress);
 }
 
 }  // namespace
@@ -560,6 +604,8 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
   if (!(options.gap >= 0) || !std::isfinite(options.gap))
     throw InputError("gap must be a finite number >= 0, got " + std::to_string(options.gap));
   if (options.iterations < 1) throw InputError("iterations must be >= 1, got " + std::to_string(options.iterations));
+  if (options.compression_sweeps < 0)
+    throw InputError("compression_sweeps must be >= 0, got " + std::to_string(options.compression_sweeps));
   std::vector<ConvexShape> shapes;
   for (size_t k = 0; k < objects.size(); ++k) {
     const std::string name = "object " + std::to_string(k);
@@ -575,10 +621,14 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
   const Container container = make_container(container_mesh, 0.25 * smallest);
 
   return with_threads(options.threads, [&] {
+    std::vector<SolidShape> solids;
+    if (options.compression_sweeps > 0 && container.convex && all_closed(objects))
+      for (size_t k = 0; k < objects.size(); ++k) solids.emplace_back(objects[k], shapes[k].reference);
     Layout best;
     int iterations = 0;
     if (options.count > 0) {
-      best = pack_counted(container, shapes, options, options.count, progress, iterations);
+      best = pack_counted(container, shapes, solids, options, options.count, std::numeric_limits<double>::infinity(),
+                          progress, iterations);
       if (!(best.scale > 0))
         throw InputError("the objects cannot fit in the container" +
                          std::string(options.gap > 0 ? " with a gap of " + std::to_string(options.gap) : ""));
@@ -591,7 +641,7 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
       int count = std::max(1, int(0.35 * container.volume / mean_hull_volume));
       for (int run = 0; fails - fits > std::max(1, fits / 50); ++run) {
         const auto phase = progress.phase(1 - std::pow(0.5, run), 1 - std::pow(0.5, run + 1));
-        Layout layout = pack_counted(container, shapes, options, count, progress, iterations);
+        Layout layout = pack_counted(container, shapes, solids, options, count, 1.0, progress, iterations);
         if (layout.scale >= 1) {
           fits = count;
           best = std::move(layout);
