@@ -29,7 +29,7 @@ constexpr double kStallGrowth = 1e-3;
 constexpr int kStallSweeps = 100;
 // A stalled compression shrinks the layout by this fraction and goes on, this many times at most.
 constexpr double kShake = 0.01;
-constexpr int kShakes = 8;
+constexpr int kShakes = 12;
 // Sweeps between two layouts shown.
 constexpr int kShowEvery = 25;
 
@@ -165,7 +165,7 @@ double compress_packing(std::vector<PlacedObject>& objects, double scale, const 
   double step = 0.05, turn = options.rotate ? 0.1 : 0.0, growth = 1e-3;
   double stall_scale = scale, best_scale = scale;
   std::vector<PlacedObject> best = objects;
-  int stall_sweep = 0, shakes = 0;
+  int stall_sweep = 0, shakes = 0, fruitless = 0;
   for (int sweep = 0; sweep < options.sweeps && scale < options.target_scale; ++sweep) {
     progress.report(double(sweep) / options.sweeps);
     int moved = 0, turned = 0, moves = 0, turns = 0;
@@ -203,9 +203,9 @@ double compress_packing(std::vector<PlacedObject>& objects, double scale, const 
     } else if (sweep - stall_sweep >= kStallSweeps) {
       // Stalled: shake the layout loose by shrinking it a little, and compress again, as long as
       // the last shake led to a larger scale.
-      const bool improved = scale > best_scale * (1 + kStallGrowth);
+      fruitless = scale > best_scale * (1 + kStallGrowth) ? 0 : fruitless + 1;
       if (scale > best_scale) best_scale = scale, best = objects;
-      if (!improved || shakes == kShakes || !compressor.resize(scale * (1 - kShake))) break;
+      if (fruitless == 2 || shakes == kShakes || !compressor.resize(scale * (1 - kShake))) break;
       ++shakes;
       scale *= 1 - kShake;
       stall_scale = scale;
