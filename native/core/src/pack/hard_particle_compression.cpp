@@ -24,10 +24,11 @@ constexpr int kWallPasses = 3;
 constexpr int kPushRounds = 4;
 // Growth tried after a sweep, as a fraction of the scale: bounds of its adaptive size.
 constexpr double kMinGrowth = 1e-5, kMaxGrowth = 0.02;
-// The compression stops when the scale grew by less than this fraction over this many sweeps.
+// The compression has stalled when the scale grew by less than this fraction over this many sweeps.
 constexpr double kStallGrowth = 1e-3;
 constexpr int kStallSweeps = 100;
-// A stalled compression shrinks the layout by this fraction and goes on, this many times at most.
+// A stalled compression shrinks the layout by this fraction and goes on, this many times at most,
+// until two shakes in a row leave the best scale as it was.
 constexpr double kShake = 0.01;
 constexpr int kShakes = 12;
 // Sweeps between two layouts shown.

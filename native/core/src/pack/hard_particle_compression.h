@@ -2,8 +2,10 @@
 //
 // Starting from a layout without overlap, objects are moved one at a time by small random
 // translations and rotations, each kept only when the object stays inside the walls and conflicts
-// with no other (SolidShape's exact test), and after every sweep the common scale grows as far as
-// the layout allows; move sizes follow the acceptance rate (the compression runs of hard-particle
+// with no other (SolidShape's exact test), and after every sweep the common scale grows when the
+// layout allows it, objects pushed off the walls and conflicting pairs pushed apart; half the moves
+// go to the objects that blocked the last growth, and a stalled layout is shaken loose by shrinking
+// it by 1%. Move sizes follow the acceptance rate (the compression runs of hard-particle
 // Monte Carlo: Anderson, Irrgang, Glotzer, "Scalable Metropolis Monte Carlo for simulation of hard
 // shapes", CPC 2016; de Graaf, van Roij, Dijkstra, "Dense regular packings of irregular nonconvex
 // particles", PRL 2011).
