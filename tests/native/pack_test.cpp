@@ -125,6 +125,7 @@ TEST(PackInContainer, DrawsEvenlyAndKeepsTheGap) {
   options.count = 9;
   options.gap = 0.02;
   options.iterations = 40;
+  options.compression_sweeps = 300;  // the gap must hold through the compression too; a short one shows it
   Progress progress;
   const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
   ASSERT_EQ(result.instances.size(), 9u);
@@ -146,6 +147,7 @@ TEST(PackInContainer, AsManyAsFitAtFullSize) {
   const std::vector<Mesh> objects{scaled(test::icosphere(2), 0.24)};
   ContainerPackingOptions options;
   options.iterations = 60;
+  options.compression_sweeps = 200;  // run for every count tried: kept short
   Progress progress;
   const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
   EXPECT_GE(result.instances.size(), 6u);
@@ -197,6 +199,7 @@ TEST(PackInContainer, IsDeterministic) {
   options.count = 12;
   options.iterations = 20;
   options.seed = 7;
+  options.compression_sweeps = 300;  // enough to cover the compression's random moves, short for the sanitizers
   expect_repeatable([&] {
     Progress progress;
     return pack_in_container(unit_cube(), objects, options, progress);
@@ -208,6 +211,7 @@ TEST(PackInContainer, ShowsEachLayoutAndStopsWhenThePreviewThrows) {
   options.count = 6;
   options.iterations = 10;
   std::vector<PackResult> layouts;
+  options.compression_sweeps = 100;
   options.on_layout = [&](const PackResult& layout) { layouts.push_back(layout); };
   Progress progress;
   const std::vector<Mesh> objects{test::icosphere(1)};
