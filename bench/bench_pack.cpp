@@ -1,7 +1,8 @@
 // Packing benchmark: tile coverage on surfaces and object density in a cube, against random
 // sequential placement with rejection on the same inputs (the same count at its largest scale, and
-// as many as fit at Tessa's scale), every layout checked for overlap by an exact triangle-triangle
-// test (CGAL) of the placed meshes shrunk by 1% of their size. Blender's rigid-body drop and settle
+// as many as fit at Tessa's scale), every layout checked for overlap by CGAL's exact
+// triangle-triangle test of the placed meshes (tiles shrunk by 1% of their size; solids as they
+// are, and tested for nesting too). Blender's rigid-body drop and settle
 // is the other baseline, in bench_pack_blender.py.
 //
 // With a gap, every pair's separation (the exact distance between their triangles) is measured.
@@ -156,12 +157,15 @@ SurfaceMesh placed(const Mesh& mesh, const Eigen::Matrix4d& matrix, double shrin
   return out;
 }
 
-// Pairs of placed meshes (shrunk by 1%) that intersect or nest, by CGAL's exact predicates.
-int overlaps(const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances) {
+// Pairs of placed meshes that meet, by CGAL's exact predicates. Tiles are shrunk by 1% about
+// their centre first (the bar's tolerance; they may touch at gap 0). Solids in a container are
+// tested as they are, touching counting as meeting, and nesting too: shrinking interlocked
+// non-convex objects (a ring through a ring) about their centres can make them meet.
+int overlaps(const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances, bool solids) {
   std::vector<SurfaceMesh> meshes;
   std::vector<Eigen::AlignedBox3d> boxes;
   for (const PackInstance& i : instances) {
-    meshes.push_back(placed(objects[size_t(i.source)], i.matrix, 0.01));
+    meshes.push_back(placed(objects[size_t(i.source)], i.matrix, solids ? 0.0 : 0.01));
     Eigen::AlignedBox3d box;
     for (auto v : meshes.back().vertices()) {
       const auto& p = meshes.back().point(v);
@@ -172,7 +176,10 @@ int overlaps(const std::vector<Mesh>& objects, const std::vector<PackInstance>& 
   int count = 0;
   for (size_t a = 0; a < meshes.size(); ++a)
     for (size_t b = a + 1; b < meshes.size(); ++b)
-      if (boxes[a].intersects(boxes[b]) && CGAL::Polygon_mesh_processing::do_intersect(meshes[a], meshes[b])) ++count;
+      if (boxes[a].intersects(boxes[b]) &&
+          CGAL::Polygon_mesh_processing::do_intersect(
+              meshes[a], meshes[b], CGAL::parameters::do_overlap_test_of_bounded_sides(solids), CGAL::parameters::default_values()))
+        ++count;
   return count;
 }
 
@@ -344,7 +351,7 @@ void surface_case(const char* name, const Mesh& base, const std::vector<Mesh>& t
   SurfacePackingOptions options;
   const PackResult result = pack_on_surface(base, tiles, options, progress);
   std::printf("| %-38s | %5zu | %6.1f%% | %7.1f | %4d |\n", name, result.instances.size(), 100 * result.coverage,
-              result.seconds, overlaps(tiles, result.instances));
+              result.seconds, overlaps(tiles, result.instances, false));
   std::fflush(stdout);
 }
 
@@ -362,7 +369,7 @@ void container_case(const char* name, const std::vector<Mesh>& objects, int coun
   const double saturated_seconds = seconds_since(start);
   const double better = std::max(counted, saturated);
   std::printf("| %-36s | %4d | %6.1f%% | %6.1f | %4d | %4d | %6.1f%% | %6.1f | %4d | %6.1f%% | %6.1f | %5.2f× |\n", name,
-              count, 100 * result.coverage, result.seconds, overlaps(objects, result.instances),
+              count, 100 * result.coverage, result.seconds, overlaps(objects, result.instances, true),
               outside_cube(objects, result.instances), 100 * counted, counted_seconds, saturated_count,
               100 * saturated, saturated_seconds, better > 0 ? result.coverage / better : 0.0);
   std::fflush(stdout);
