@@ -74,7 +74,7 @@ struct ContainerPackingOptions {
   // Hard-particle Monte Carlo sweeps on the objects' own shapes after the partition phase, at most
   // (0: none): lets non-convex objects interlock. Runs when the container is convex and every
   // object closed.
-  int compression_sweeps = 4500;
+  int compression_sweeps = 8000;
   unsigned seed = 1;
   int threads = 0;        // 0: all cores
   LayoutCallback on_layout;  // empty: none

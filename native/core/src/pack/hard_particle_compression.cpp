@@ -22,7 +22,11 @@ constexpr double kStepRange = 100;
 constexpr int kWallPasses = 3;
 // Rounds of pushing conflicting pairs apart when the scale grows.
 constexpr int kPushRounds = 4;
-// Growth tried after a sweep, as a fraction of the scale: bounds of its adaptive size.
+// Growth tried after every this many sweeps, as a fraction of the scale: bounds of its adaptive
+// size. A growth test checks every close pair; the sweeps between let the layout relax, so that
+// growing less often packs denser in less time (60 mixed objects: 41.1% in 180 s growing after
+// every sweep, 42.9% in 100 s after every 8th).
+constexpr int kSweepsPerGrowth = 8;
 constexpr double kMinGrowth = 1e-5, kMaxGrowth = 0.02;
 // The compression has stalled when the scale grew by less than this fraction over this many sweeps.
 constexpr double kStallGrowth = 1e-3;
@@ -30,7 +34,7 @@ constexpr int kStallSweeps = 100;
 // A stalled compression shrinks the layout by this fraction and goes on, this many times at most,
 // until two shakes in a row leave the best scale as it was.
 constexpr double kShake = 0.01;
-constexpr int kShakes = 12;
+constexpr int kShakes = 30;
 // Sweeps between two layouts shown.
 constexpr int kShowEvery = 25;
 
@@ -191,12 +195,14 @@ double compress_packing(std::vector<PlacedObject>& objects, double scale, const 
     }
     if (moves > 0) step = std::clamp(step * (moved > kAcceptance * moves ? 1.2 : 0.8), kMinStep, kMaxStep);
     if (turns > 0) turn = std::clamp(turn * (turned > kAcceptance * turns ? 1.2 : 0.8), kMinTurn, kMaxTurn);
-    const double grown = std::min(options.target_scale, scale * (1 + growth));
-    if (compressor.grow(grown)) {
-      scale = grown;
-      growth = std::min(growth * 1.5, kMaxGrowth);
-    } else {
-      growth = std::max(growth * 0.5, kMinGrowth);
+    if (sweep % kSweepsPerGrowth == 0) {
+      const double grown = std::min(options.target_scale, scale * (1 + growth));
+      if (compressor.grow(grown)) {
+        scale = grown;
+        growth = std::min(growth * 1.5, kMaxGrowth);
+      } else {
+        growth = std::max(growth * 0.5, kMinGrowth);
+      }
     }
     if (scale > stall_scale * (1 + kStallGrowth)) {
       stall_scale = scale;

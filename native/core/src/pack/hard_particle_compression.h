@@ -26,7 +26,7 @@ namespace tessa::pack {
 struct CompressionOptions {
   double gap = 0;  // smallest distance between objects and to the walls
   double target_scale = std::numeric_limits<double>::infinity();  // the scale stops growing here
-  int sweeps = 4500;  // at most; fewer when the scale stops growing
+  int sweeps = 8000;  // at most; fewer when the scale stops growing
   bool rotate = true;
   unsigned seed = 1;
 };
