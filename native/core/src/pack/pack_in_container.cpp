@@ -634,7 +634,10 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
                          std::string(options.gap > 0 ? " with a gap of " + std::to_string(options.gap) : ""));
     } else {
       // Full size: the largest count whose packing reaches a common scale of 1, searched from the
-      // count a 35% density of the hulls would give (growing by a quarter, then bisecting).
+      // count a 35% density of the hulls would give, growing by a quarter until a count fails. A
+      // count n that reaches only a scale s < 1 suggests n·s³ at full size (the same density), which
+      // the next trial takes when it lies between the largest count that fits and the smallest that
+      // does not; otherwise the search bisects. Each trial compresses, so saving trials saves minutes.
       double mean_hull_volume = 0;
       for (const ConvexShape& s : shapes) mean_hull_volume += s.hull_volume / double(shapes.size());
       int fits = 0, fails = std::numeric_limits<int>::max();
@@ -642,16 +645,21 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
       for (int run = 0; fails - fits > std::max(1, fits / 50); ++run) {
         const auto phase = progress.phase(1 - std::pow(0.5, run), 1 - std::pow(0.5, run + 1));
         Layout layout = pack_counted(container, shapes, solids, options, count, 1.0, progress, iterations);
-        if (layout.scale >= 1) {
+        const double reached = layout.scale;
+        if (reached >= 1) {
           fits = count;
           best = std::move(layout);
         } else {
           fails = count;
         }
         if (fits == 0 && count == 1) break;
-        count = fails == std::numeric_limits<int>::max() ? count + std::max(1, count / 4)
-                : fits == 0                              ? std::max(1, count - std::max(1, count / 4))
-                                                         : fits + (fails - fits) / 2;
+        const int same_density = reached < 1 ? int(count * std::pow(std::max(reached, 0.0), 3)) : 0;
+        if (fails == std::numeric_limits<int>::max())
+          count += std::max(1, count / 4);
+        else if (same_density > fits && same_density < fails)
+          count = same_density;
+        else
+          count = fits == 0 ? std::max(1, count - std::max(1, count / 4)) : fits + (fails - fits) / 2;
       }
       if (fits == 0)
         throw InputError("the objects cannot fit in the container at full size" +
