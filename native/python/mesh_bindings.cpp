@@ -21,7 +21,7 @@ MeshRequirements no_faces_required() {
 }
 
 py::dict quality_report_binding(py::handle V, py::handle F, py::object reference, py::object progress, int threads,
-                                long long hausdorff_samples) {
+                                double hausdorff_tolerance) {
   const Mesh mesh = to_mesh(V, F);
   std::optional<Mesh> ref;
   if (!reference.is_none()) {
@@ -32,7 +32,7 @@ py::dict quality_report_binding(py::handle V, py::handle F, py::object reference
   }
   QualityOptions options;
   options.threads = threads;
-  options.hausdorff_samples = hausdorff_samples;
+  options.hausdorff_tolerance = hausdorff_tolerance;
   const QualityReport report = run_released(std::move(progress), [&](Progress& p) {
     return quality_report(mesh, ref ? &*ref : nullptr, options, p);
   });
@@ -43,7 +43,7 @@ py::dict quality_report_binding(py::handle V, py::handle F, py::object reference
 
 void bind_mesh(py::module_& m) {
   m.def("quality_report", &quality_report_binding, py::arg("V"), py::arg("F"), py::arg("reference") = py::none(),
-        py::kw_only(), py::arg("progress") = py::none(), py::arg("threads") = 0, py::arg("hausdorff_samples") = 0,
+        py::kw_only(), py::arg("progress") = py::none(), py::arg("threads") = 0, py::arg("hausdorff_tolerance") = 1e-4,
         R"doc(
 Quality report of the triangle mesh (V, F) as a dict.
 

@@ -202,8 +202,7 @@ TEST(Fuzz, ValidationTopologyAndReport) {
     const bool with_reference = generate.chance(0.3);
     const Mesh reference = with_reference ? (generate.chance(0.3) ? mesh : generate.next()) : Mesh{};
     QualityOptions options;
-    options.hausdorff_samples = generate.integer(-1, 200);
-    options.seed = unsigned(seed);
+    options.hausdorff_tolerance = std::pow(10.0, -generate.integer(1, 4));
     options.threads = generate.integer(0, 2);
     Progress progress;
     try {

@@ -82,9 +82,7 @@ TEST(Progress, QualityReportReportsUpToOne) {
   });
   const Mesh sphere = test::icosphere(3);
   const Mesh torus = test::torus(40, 20);
-  QualityOptions options;
-  options.hausdorff_samples = 150000;  // three chunks of reports per side
-  quality_report(sphere, &torus, options, progress);
+  quality_report(sphere, &torus, {}, progress);  // a report after every 1024 faces
   ASSERT_GE(seen.size(), 3u);
   for (size_t i = 1; i < seen.size(); ++i) EXPECT_LE(seen[i - 1], seen[i]) << "at report " << i;
   EXPECT_GE(seen.front(), 0.0);
@@ -94,14 +92,12 @@ TEST(Progress, QualityReportReportsUpToOne) {
 TEST(Progress, QualityReportStopsWhenCancelled) {
   const Mesh sphere = test::icosphere(3);
   const Mesh torus = test::torus(40, 20);
-  QualityOptions options;
-  options.hausdorff_samples = 150000;  // three chunks of reports per side
   double last = 0;
   Progress stop_halfway([&](double fraction) {
     last = fraction;
     return fraction < 0.5;
   });
-  EXPECT_THROW(quality_report(sphere, &torus, options, stop_halfway), Cancelled);
+  EXPECT_THROW(quality_report(sphere, &torus, {}, stop_halfway), Cancelled);
   EXPECT_LT(last, 1.0);
 
   Progress cancelled_before;

@@ -204,7 +204,6 @@ Mesh three_page_book() {
 QualityReport quality_of(const Mesh& mesh, const Mesh* reference) {
   Progress progress;
   QualityOptions options;
-  options.hausdorff_samples = 20000;
   return quality_report(mesh, reference, options, progress);
 }
 

@@ -54,8 +54,7 @@ Mesh bowtie();
 Mesh three_page_book();
 
 // Path of a mesh from the shared public test meshes, or "" when the folder is absent.
-// The quality report of `mesh`, with the Hausdorff distance to `reference` from 20,000 samples
-// when one is given.
+// The quality report of `mesh`, with the Hausdorff distance to `reference` when one is given.
 QualityReport quality_of(const Mesh& mesh, const Mesh* reference = nullptr);
 
 std::string shared_mesh_path(const std::string& name);

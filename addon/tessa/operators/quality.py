@@ -29,7 +29,7 @@ class QualityInputs:
     mesh: meshio.TriangleMesh
     reference: tuple  # (V, F) in the object's space, or None
     reference_name: str
-    hausdorff_samples: int
+    hausdorff_tolerance: float
 
 
 def quality_colors(Q):
@@ -64,10 +64,10 @@ the active mesh, and color its faces by quality"""
         name="Reference",
         description="Mesh object to measure the two-sided Hausdorff distance to, in % of its bounding-box "
                     "diagonal; empty to skip the distance")
-    hausdorff_samples: bpy.props.IntProperty(
-        name="Hausdorff Samples", min=0, default=0,
-        description="Points sampled on each surface for the Hausdorff distance, on top of the vertices "
-                    "(0: max(100,000, 2 × faces), at most 2,000,000)")
+    hausdorff_tolerance: bpy.props.FloatProperty(
+        name="Hausdorff Tolerance", min=1e-9, max=0.1, default=1e-4, precision=6, step=0.001,
+        description="How far below the true Hausdorff distance the reported one may be, as a fraction "
+                    "of the reference's bounding-box diagonal (0.0001: the % is exact to ±0.01)")
     color_faces: bpy.props.BoolProperty(
         name="Color Faces", default=True,
         description="Write the tessa_quality color attribute (red: bad, green: equilateral) and the "
@@ -76,7 +76,7 @@ the active mesh, and color its faces by quality"""
     def draw(self, context):
         layout = self.layout
         layout.prop_search(self, "reference", bpy.data, "objects")
-        layout.prop(self, "hausdorff_samples")
+        layout.prop(self, "hausdorff_tolerance")
         layout.prop(self, "color_faces")
 
     def gather(self, context):
@@ -93,14 +93,14 @@ the active mesh, and color its faces by quality"""
                                         % self.reference)
             ref = meshio.read_triangles(source, depsgraph)
             reference = (_object_space(ref.V, source.matrix_world, obj.matrix_world), ref.F)
-        return QualityInputs(obj.name, mesh, reference, self.reference, self.hausdorff_samples)
+        return QualityInputs(obj.name, mesh, reference, self.reference, self.hausdorff_tolerance)
 
     @staticmethod
     def compute(inputs, progress):
         tessa = native.module()
         mesh = inputs.mesh
         report = tessa.quality_report(mesh.V, mesh.F, reference=inputs.reference, progress=progress,
-                                      hausdorff_samples=inputs.hausdorff_samples)
+                                      hausdorff_tolerance=inputs.hausdorff_tolerance)
         return report, tessa.face_quality(mesh.V, mesh.F)
 
     def apply(self, context, inputs, result):

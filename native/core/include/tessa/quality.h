@@ -33,10 +33,9 @@ struct QualityReport {
 };
 
 struct QualityOptions {
-  // Points sampled on each surface for the Hausdorff distance, on top of the vertices; 0 picks
-  // max(100,000, 2 × faces) capped at 2,000,000.
-  long long hausdorff_samples = 0;
-  unsigned seed = 1;
+  // How far below the true two-sided Hausdorff distance the reported one may be, as a fraction of
+  // the reference's bounding-box diagonal (1e-4: the figure in % is exact to ±0.01).
+  double hausdorff_tolerance = 1e-4;
   int threads = 0;  // 0: all cores
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "tessa/errors.h"
 #include "tessa/hausdorff.h"
@@ -104,6 +105,8 @@ QualityReport quality_report(const Mesh& mesh, const Mesh* reference, const Qual
       throw InputError(std::string("reference mesh: ") + e.what());
     }
   }
+  if (reference && !(options.hausdorff_tolerance > 0))
+    throw InputError("hausdorff_tolerance must be positive, it is " + std::to_string(options.hausdorff_tolerance));
   return with_threads(options.threads, [&] {
     QualityReport r;
     r.vertices = mesh.V.rows();
@@ -133,11 +136,8 @@ QualityReport quality_report(const Mesh& mesh, const Mesh* reference, const Qual
     }
     if (reference) {
       auto phase = progress.phase(0.2, 1.0);
-      long long samples = options.hausdorff_samples;
-      if (samples <= 0)
-        samples = std::min<long long>(2'000'000, std::max<long long>(100'000, 2 * std::max(mesh.F.rows(), reference->F.rows())));
       const double diagonal = bounding_box_diagonal(reference->V);
-      const HausdorffDistance h = hausdorff_distance(mesh, *reference, samples, options.seed, progress);
+      const HausdorffDistance h = hausdorff_distance(mesh, *reference, options.hausdorff_tolerance * diagonal, progress);
       r.hausdorff_pct_diag = diagonal > 0 ? 100.0 * (h.two_sided() / diagonal) : 0.0;
     }
     progress.report(1.0);
