@@ -142,11 +142,12 @@ def test_hausdorff_to_a_reference_in_its_own_space():
     bpy.context.scene.collection.objects.link(larger)
     larger.location = sphere.location
     larger.scale = (1.1, 1.1, 1.1)
-    # The farthest points are the vertices of the larger sphere, 0.1 from the smaller's.
+    # The farthest points are the vertices of the larger sphere, 0.1 from the smaller's: exact to the
+    # tolerance, 0.001 %, and to the single precision of Blender's coordinates.
     report = run_report("Icosphere", reference="Larger", hausdorff_tolerance=1e-5)
     expected = 100 * 0.1 / (2.2 * math.sqrt(3.0))
     measured = report["hausdorff_pct_diag"]
-    assert expected - 1e-3 <= measured <= expected * (1 + 1e-9), (measured, expected)
+    assert expected * (1 - 1e-6) - 1e-3 <= measured <= expected * (1 + 1e-6), (measured, expected)
     assert sphere.tessa_quality.reference == "Larger"
     with bt.operator_error("reference", "Nothing"):
         bpy.ops.tessa.quality_report(reference="Nothing")

@@ -158,19 +158,19 @@ def test_other_functions_check_their_input():
 
 def test_reference_hausdorff():
     lower, upper = square(4), square(4, z=0.25)
-    r = tessa.quality_report(*lower, reference=upper, hausdorff_samples=2000)
+    r = tessa.quality_report(*lower, reference=upper)
     assert r["hausdorff_pct_diag"] == pytest.approx(100 * 0.25 / np.sqrt(2), rel=1e-12)
     r = tessa.quality_report(*lower, reference=lower)
     assert 0 <= r["hausdorff_pct_diag"] < 1e-12
     # A list pair works as well as a tuple.
-    r = tessa.quality_report(*lower, reference=[upper[0].tolist(), upper[1]], hausdorff_samples=100)
+    r = tessa.quality_report(*lower, reference=[upper[0].tolist(), upper[1]])
     assert r["hausdorff_pct_diag"] == pytest.approx(100 * 0.25 / np.sqrt(2), rel=1e-12)
 
 
 def test_reference_is_deterministic_and_threads_agree():
     mesh, reference = torus(40, 16), torus(33, 11, tube=0.45)
-    one = tessa.quality_report(*mesh, reference=reference, threads=1, hausdorff_samples=20000)
-    two = tessa.quality_report(*mesh, reference=reference, threads=2, hausdorff_samples=20000)
+    one = tessa.quality_report(*mesh, reference=reference, threads=1)
+    two = tessa.quality_report(*mesh, reference=reference, threads=2)
     assert one == two
     # The tubes' radii differ by 0.05, give or take the facets' sag, on a diagonal of about 7.
     assert 0.2 < one["hausdorff_pct_diag"] < 1.5

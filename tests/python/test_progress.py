@@ -14,17 +14,15 @@ from meshes import EQUILATERAL, torus
 # Large enough that the Hausdorff distance takes a good part of a second or more.
 MESH = torus(400, 200)
 REFERENCE = torus(350, 170, tube=0.48)
-SAMPLES = 1_000_000
 
 
 def long_report(**kwargs):
-    return tessa.quality_report(*MESH, reference=REFERENCE, hausdorff_samples=SAMPLES, **kwargs)
+    return tessa.quality_report(*MESH, reference=REFERENCE, **kwargs)
 
 
 def test_callable_receives_increasing_fractions_ending_at_one():
     seen = []
-    report = tessa.quality_report(*torus(60, 30), reference=torus(50, 20), hausdorff_samples=400_000,
-                                  progress=seen.append)
+    report = tessa.quality_report(*torus(60, 30), reference=torus(50, 20), progress=seen.append)
     assert report["hausdorff_pct_diag"] > 0
     assert len(seen) >= 3
     assert all(isinstance(f, float) for f in seen)
@@ -49,8 +47,7 @@ def test_callback_returning_false_cancels():
         return fraction < 0.5
 
     with pytest.raises(tessa.Cancelled):
-        tessa.quality_report(*torus(60, 30), reference=torus(50, 20), hausdorff_samples=400_000,
-                             progress=stop_halfway)
+        tessa.quality_report(*torus(60, 30), reference=torus(50, 20), progress=stop_halfway)
     assert seen[-1] >= 0.5 and seen[-1] < 1.0
 
 
@@ -67,7 +64,7 @@ def test_exception_in_callback_propagates():
             raise Stop(f"stopped at {fraction}")
 
     with pytest.raises(Stop, match="stopped at"):
-        tessa.quality_report(*torus(60, 30), reference=torus(50, 20), hausdorff_samples=400_000, progress=fail)
+        tessa.quality_report(*torus(60, 30), reference=torus(50, 20), progress=fail)
 
 
 def test_cancelled_before_the_call():
@@ -105,7 +102,7 @@ def test_the_gil_is_released():
     # GIL held for the whole call it could not take a single turn.
     result = {}
     worker = threading.Thread(target=lambda: result.update(
-        tessa.quality_report(*MESH, reference=REFERENCE, hausdorff_samples=150_000, threads=1)))
+        tessa.quality_report(*MESH, reference=REFERENCE, hausdorff_tolerance=1e-3, threads=1)))
     turns = 0
     worker.start()
     while worker.is_alive():
@@ -120,7 +117,7 @@ def test_threads_run_native_calls_concurrently():
     results = [None, None]
 
     def run(i):
-        results[i] = tessa.quality_report(*torus(200, 100), reference=torus(150, 80), hausdorff_samples=200_000,
+        results[i] = tessa.quality_report(*torus(200, 100), reference=torus(150, 80), hausdorff_tolerance=1e-3,
                                           threads=1)
 
     threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
