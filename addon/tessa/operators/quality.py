@@ -67,7 +67,7 @@ the active mesh, and color its faces by quality"""
     hausdorff_tolerance: bpy.props.FloatProperty(
         name="Hausdorff Tolerance", min=1e-9, max=0.1, default=1e-4, precision=6, step=0.001,
         description="How far below the true Hausdorff distance the reported one may be, as a fraction "
-                    "of the reference's bounding-box diagonal (0.0001: the % is exact to ±0.01)")
+                    "of the reference's bounding-box diagonal (0.0001: the % is at most 0.01 below the truth)")
     color_faces: bpy.props.BoolProperty(
         name="Color Faces", default=True,
         description="Write the tessa_quality color attribute (red: bad, green: equilateral) and the "

@@ -34,7 +34,7 @@ struct QualityReport {
 
 struct QualityOptions {
   // How far below the true two-sided Hausdorff distance the reported one may be, as a fraction of
-  // the reference's bounding-box diagonal (1e-4: the figure in % is exact to ±0.01).
+  // the reference's bounding-box diagonal (1e-4: the figure in % is at most 0.01 below the truth).
   double hausdorff_tolerance = 1e-4;
   int threads = 0;  // 0: all cores
 };
