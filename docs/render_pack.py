@@ -1,6 +1,6 @@
 """Packs two scenes with Tessa and renders them side by side, for the README and scripts/demo.sh:
 a tile mosaic on a sphere (tessa.pack_on_surface with four random convex tiles) and mixed objects
-packed in a cube (tessa.pack_in_volume: balls, tori and ellipsoids, as many as fit):
+packed in a cube (tessa.pack_in_volume: 48 balls, tori and ellipsoids at their largest common scale):
 
     blender -b --factory-startup --python-exit-code 1 --python docs/render_pack.py -- ADDON.zip [OUTPUT_DIR]
 
@@ -101,7 +101,7 @@ def packing(location):
     activate(box)
     before = set(bpy.data.collections.keys())
     start = time.perf_counter()
-    if bpy.ops.tessa.pack_in_volume(collection="Parts", iterations=100) != {"FINISHED"}:
+    if bpy.ops.tessa.pack_in_volume(collection="Parts", count=48, iterations=100) != {"FINISHED"}:
         sys.exit("tessa.pack_in_volume did not finish")
     copies = packed_copies(before)
     print("packing: %d objects in %.1f s" % (len(copies), time.perf_counter() - start))

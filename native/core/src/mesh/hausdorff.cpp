@@ -87,6 +87,23 @@ class SurfaceDistance {
   double to_triangle(const Eigen::Vector3d& p, int triangle) const {
     return std::sqrt(CGAL::squared_distance(point(p), triangles_[size_t(triangle)]));
   }
+  // Whether triangles s and t share an edge and together form a convex planar quadrilateral (its
+  // diagonals, the shared edge and the segment between the other corners, meet), by exact
+  // predicates: the distance to their union is then convex.
+  bool convex_pair(int s, int t) const {
+    const Triangle &a = triangles_[size_t(s)], &b = triangles_[size_t(t)];
+    int shared = 0, own = -1, other = -1;
+    for (int i = 0; i < 3; ++i) {
+      bool found = false;
+      for (int j = 0; j < 3; ++j) found = found || a[i] == b[j];
+      if (found) ++shared; else own = i;
+    }
+    if (shared != 2) return false;
+    for (int j = 0; j < 3; ++j)
+      if (b[j] != a[0] && b[j] != a[1] && b[j] != a[2]) other = j;
+    const Point &u = a[own], &w = b[other], &e0 = a[(own + 1) % 3], &e1 = a[(own + 2) % 3];
+    return CGAL::coplanar(u, e0, e1, w) && CGAL::do_intersect(Kernel::Segment_3(u, w), Kernel::Segment_3(e0, e1));
+  }
 
  private:
   std::vector<Triangle> triangles_;
@@ -121,6 +138,24 @@ double upper_bound(const Piece& piece, const SurfaceDistance& distance) {
                                                                           : distance.to_triangle(piece.corner[j], triangle));
     bound = std::min(bound, farthest);
   }
+  // Corners nearest to two triangles that make a convex planar quadrilateral (a flat region
+  // triangulated across the piece): the distance to the pair is convex, so its largest value over
+  // the piece is at a corner. Without this, pieces on flat surfaces at distance near zero would be
+  // split down to the tolerance along every edge they cross.
+  for (int k = 0; k < 3; ++k)
+    for (int l = k + 1; l < 3; ++l) {
+      const int s = piece.closest[k].triangle, t = piece.closest[l].triangle;
+      if (s == t || !distance.convex_pair(s, t)) continue;
+      double farthest = 0;
+      for (int j = 0; j < 3 && farthest < bound; ++j) {
+        const int nearest = piece.closest[j].triangle;
+        farthest = std::max(farthest, nearest == s || nearest == t
+                                          ? piece.closest[j].distance
+                                          : std::min(distance.to_triangle(piece.corner[j], s),
+                                                     distance.to_triangle(piece.corner[j], t)));
+      }
+      bound = std::min(bound, farthest);
+    }
   return bound;
 }
 
