@@ -111,6 +111,31 @@ def test_pack_on_surface_places_tiles_on_the_sphere():
         assert normal.dot(centre) / np.linalg.norm(normal) > 0.99
 
 
+def test_pack_on_surface_does_not_depend_on_the_face_order():
+    # The same sphere with its faces listed in reverse order (triangles' corners turned too; a quad's
+    # would change its diagonal): Blender may list a primitive's faces in a different order from one
+    # session to the next.
+    fresh_scene()
+    tile = new_object("Tile", lambda: bpy.ops.mesh.primitive_plane_add(size=0.3))
+    bpy.context.scene.collection.objects.unlink(tile)
+    collection_of("Tiles", tile)
+    globe = new_object("Globe", lambda: bpy.ops.mesh.primitive_uv_sphere_add(radius=1.0, segments=32, ring_count=16))
+    faces = [tuple(p.vertices) for p in globe.data.polygons][::-1]
+    data = bpy.data.meshes.new("Reordered")
+    data.from_pydata([tuple(v.co) for v in globe.data.vertices], [], [f[1:] + f[:1] if len(f) == 3 else f for f in faces])
+    reordered = bpy.data.objects.new("Reordered", data)
+    bpy.context.scene.collection.objects.link(reordered)
+    layouts = []
+    for name in ("Globe", "Reordered"):
+        bt.activate(name)
+        before = set(bpy.data.collections.keys())
+        assert bpy.ops.tessa.pack_on_surface(collection="Tiles", iterations=10) == {"FINISHED"}
+        copies = bpy.data.collections[(set(bpy.data.collections.keys()) - before).pop()].objects
+        layouts.append(sorted(tuple(np.round(np.array(c.matrix_world), 9).ravel()) for c in copies))
+    assert len(layouts[0]) > 10
+    assert layouts[0] == layouts[1]
+
+
 def unit_x_axes(copies):
     X = np.array([tuple(copy.matrix_world.col[0][:3]) for copy in copies])
     return X / np.linalg.norm(X, axis=1)[:, None]
