@@ -129,14 +129,23 @@ double upper_bound(const Piece& piece, const SurfaceDistance& distance) {
     for (int j = 0; j < 3; ++j) reach = std::max(reach, (piece.corner[j] - piece.corner[k]).norm());
     bound = std::min(bound, piece.closest[k].distance + reach);
   }
+  // The largest over the corners of the distance to target triangle s, or to the pair s, t
+  // (t < 0: s alone), stopping once it reaches the bound already known.
+  const auto farthest_corner = [&](int s, int t) {
+    double farthest = 0;
+    for (int j = 0; j < 3 && farthest < bound; ++j) {
+      const int nearest = piece.closest[j].triangle;
+      const Eigen::Vector3d& c = piece.corner[j];
+      farthest = std::max(farthest, nearest == s || nearest == t ? piece.closest[j].distance
+                                    : t < 0 ? distance.to_triangle(c, s)
+                                            : std::min(distance.to_triangle(c, s), distance.to_triangle(c, t)));
+    }
+    return farthest;
+  };
   for (int k = 0; k < 3; ++k) {
     const int triangle = piece.closest[k].triangle;
     if ((k > 0 && piece.closest[0].triangle == triangle) || (k > 1 && piece.closest[1].triangle == triangle)) continue;
-    double farthest = 0;
-    for (int j = 0; j < 3 && farthest < bound; ++j)
-      farthest = std::max(farthest, piece.closest[j].triangle == triangle ? piece.closest[j].distance
-                                                                          : distance.to_triangle(piece.corner[j], triangle));
-    bound = std::min(bound, farthest);
+    bound = std::min(bound, farthest_corner(triangle, -1));
   }
   // Corners nearest to two triangles that make a convex planar quadrilateral (a flat region
   // triangulated across the piece): the distance to the pair is convex, so its largest value over
@@ -145,16 +154,7 @@ double upper_bound(const Piece& piece, const SurfaceDistance& distance) {
   for (int k = 0; k < 3; ++k)
     for (int l = k + 1; l < 3; ++l) {
       const int s = piece.closest[k].triangle, t = piece.closest[l].triangle;
-      if (s == t || !distance.convex_pair(s, t)) continue;
-      double farthest = 0;
-      for (int j = 0; j < 3 && farthest < bound; ++j) {
-        const int nearest = piece.closest[j].triangle;
-        farthest = std::max(farthest, nearest == s || nearest == t
-                                          ? piece.closest[j].distance
-                                          : std::min(distance.to_triangle(piece.corner[j], s),
-                                                     distance.to_triangle(piece.corner[j], t)));
-      }
-      bound = std::min(bound, farthest);
+      if (s != t && distance.convex_pair(s, t)) bound = std::min(bound, farthest_corner(s, t));
     }
   return bound;
 }
