@@ -91,7 +91,10 @@ for _ in range(REPEATS):
     depsgraph = bpy.context.evaluated_depsgraph_get()
     t, read = timed(lambda: meshio.read_triangles(obj, depsgraph))
     times.setdefault("evaluated mesh → numpy (read_triangles)", []).append(t)
-    assert np.array_equal(read.F, F) and np.array_equal(read.V, V.astype(np.float32))
+    # read_triangles lists them in its canonical order: from each one's smallest vertex, sorted.
+    turned = F[np.arange(len(F))[:, None], (np.argmin(F, axis=1)[:, None] + np.arange(3)) % 3]
+    assert np.array_equal(read.F, turned[np.lexsort(turned.T[::-1])])
+    assert np.array_equal(read.V, V.astype(np.float32))
     t, _ = timed(lambda: _tessa.face_quality(read.V, read.F))
     times.setdefault("_tessa.face_quality", []).append(t)
     t, report = timed(lambda: _tessa.quality_report(read.V, read.F))

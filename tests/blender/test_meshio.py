@@ -28,6 +28,12 @@ def polygons_by_python(mesh):
     return [tuple(mesh.loops[i].vertex_index for i in p.loop_indices) for p in mesh.polygons]
 
 
+def canonical(triangle):
+    """The triangle's corners from its smallest on, its orientation kept."""
+    first = int(np.argmin(triangle))
+    return tuple(int(triangle[(first + k) % 3]) for k in range(3))
+
+
 def test_read_triangles_agrees_with_element_access():
     bt.open_sample("spot.blend")
     spot = bpy.data.objects["Spot"]
@@ -36,8 +42,10 @@ def test_read_triangles_agrees_with_element_access():
     assert mesh.F.dtype == np.int32 and mesh.F.shape == (5856, 3)
     assert np.array_equal(mesh.V, np.array([tuple(v.co) for v in spot.data.vertices], dtype=np.float32))
     spot.data.calc_loop_triangles()
-    assert np.array_equal(mesh.F, [tuple(t.vertices) for t in spot.data.loop_triangles])
-    assert np.array_equal(mesh.triangle_polygons, np.arange(5856)) and mesh.polygon_count == 5856
+    # In the canonical order: each triangle from its smallest vertex on, sorted.
+    listed = sorted((*canonical(t.vertices), t.polygon_index) for t in spot.data.loop_triangles)
+    assert np.array_equal(mesh.F, [row[:3] for row in listed])
+    assert np.array_equal(mesh.triangle_polygons, [row[3] for row in listed]) and mesh.polygon_count == 5856
 
 
 def test_triangle_round_trip_is_exact():
@@ -107,7 +115,7 @@ def test_large_grid_round_trip_is_exact():
     F = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)]).astype(np.int32)
     grid = link("Grid", meshio.new_mesh("Grid", V, F))
     back = meshio.read_triangles(grid, depsgraph())
-    assert np.array_equal(back.V, V) and np.array_equal(back.F, F)
+    assert np.array_equal(back.V, V) and np.array_equal(back.F, sorted(canonical(t) for t in F))
     assert back.F.dtype == np.int32 and back.triangle_polygons.dtype == np.int32
     assert not grid.data.validate()
 

@@ -213,6 +213,32 @@ def test_uv_sphere_seam_is_not_bridged():
     assert np.median(span) < 2 * np.median(original_span)
 
 
+def test_result_does_not_depend_on_the_face_order():
+    # The same UV sphere with its faces listed in reverse order and its triangles' corners turned
+    # (a quad's would change its diagonal), UV map included: Blender may list a primitive's faces
+    # in a different order from one session to the next.
+    empty_scene()
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16)
+    sphere = bpy.context.object
+    uv = meshio.read_uv_map(sphere.data)
+    faces, face_uvs = [], []
+    for polygon in reversed(sphere.data.polygons):
+        turn = 1 if polygon.loop_total == 3 else 0
+        loops = list(polygon.loop_indices)
+        loops = loops[turn:] + loops[:turn]
+        faces.append([sphere.data.loops[i].vertex_index for i in loops])
+        face_uvs.append(uv[loops])
+    data = bpy.data.meshes.new("Reordered")
+    data.from_pydata([tuple(v.co) for v in sphere.data.vertices], [], faces)
+    data.uv_layers.new(name="UVMap").data.foreach_set("uv", np.concatenate(face_uvs).astype(np.float32).ravel())
+    reordered = link("Reordered", data)
+    results = [remeshed(obj.name, vertices=600, seed=3, new_object=True) for obj in (sphere, reordered)]
+    positions = [meshio.vertex_positions(obj.data) for obj in results]
+    assert len(positions[0]) > 500
+    assert np.array_equal(positions[0], positions[1])
+    assert np.array_equal(meshio.read_uv_map(results[0].data), meshio.read_uv_map(results[1].data))
+
+
 def test_vertex_groups_and_point_colors_of_linear_functions_transfer_exactly():
     bt.open_sample("primitives.blend")
     sphere = bt.activate("Icosphere")

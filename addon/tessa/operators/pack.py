@@ -29,15 +29,6 @@ class PackInputs:
     preview: preview.InstancePreview  # the layouts as the packing goes, drawn while it runs
 
 
-def _canonical_triangles(F):
-    """F with each triangle starting at its smallest vertex index, the triangles in sorted order: the
-    same surface gives the same packing whatever order Blender lists its faces in (a primitive's
-    face order can differ from one Blender session to the next)."""
-    first = np.argmin(F, axis=1)
-    G = F[np.arange(len(F))[:, None], (first[:, None] + np.arange(3)) % 3]
-    return np.ascontiguousarray(G[np.lexsort(G.T[::-1])])
-
-
 def _collection_meshes(context, collection_name, base):
     collection = bpy.data.collections.get(collection_name) if collection_name else None
     if collection is None:
@@ -48,7 +39,7 @@ def _collection_meshes(context, collection_name, base):
         raise native.InputError("the collection '%s' has no mesh objects besides the base" % collection.name)
     depsgraph = context.evaluated_depsgraph_get()
     meshes = [meshio.read_triangles(obj, depsgraph) for obj in objects]
-    return [obj.name for obj in objects], [(m.V, _canonical_triangles(m.F)) for m in meshes]
+    return [obj.name for obj in objects], [(m.V, m.F) for m in meshes]
 
 
 class _PackOperator(jobs.JobOperator):
@@ -78,7 +69,7 @@ class _PackOperator(jobs.JobOperator):
         base = context.active_object
         mesh = meshio.read_triangles(base, context.evaluated_depsgraph_get())
         names, sources = _collection_meshes(context, self.collection, base)
-        return PackInputs(base.name, (mesh.V, _canonical_triangles(mesh.F)), names, sources, self.native_options(),
+        return PackInputs(base.name, (mesh.V, mesh.F), names, sources, self.native_options(),
                           self.collection, preview.InstancePreview(sources, base.matrix_world))
 
     def apply(self, context, inputs, result):
