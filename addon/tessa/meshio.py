@@ -131,39 +131,43 @@ def vertex_positions(mesh):
     return _read(mesh.vertices, "co", 3).astype(np.float64)
 
 
-def _canonical_loop_triangles(mesh):
-    """Blender's loop triangles in a canonical order: each starting at its smallest vertex index
-    (its orientation kept), sorted by their vertices. Blender lists them in an order that can change
-    from one session to the next (a UV sphere's does), and every result must depend on the surface
-    alone. Returns (vertices (m, 3), polygon_index (m,), loops (m, 3)), all int32."""
+def _canonical_order(F, vertex_count):
+    """How to list triangles F canonically: per triangle, its corners from the smallest vertex index
+    on (orientation kept), as take_along_axis indices; then the order of the turned triangles,
+    sorted by their vertices. Blender lists loop triangles in an order that can change from one
+    session to the next (a UV sphere's does), and every result must depend on the surface alone."""
+    turn = (np.argmin(F, axis=1)[:, None] + np.arange(3, dtype=np.int32)) % 3
+    G = np.take_along_axis(F, turn, axis=1)
+    # Sorted on the first two vertices, unique in a manifold, consistently oriented mesh; on all
+    # three (several times slower) where they are not.
+    key = G[:, 0].astype(np.int64) * max(1, vertex_count) + G[:, 1]
+    order = np.argsort(key, kind="stable")
+    ordered = key[order]
+    if (ordered[1:] == ordered[:-1]).any():
+        order = np.lexsort(G.T[::-1])
+    return turn, order
+
+
+def _loop_triangle_vertices(mesh):
     if hasattr(mesh, "calc_loop_triangles"):
         mesh.calc_loop_triangles()
-    triangles = mesh.loop_triangles
-    F, polygons, loops = _read(triangles, "vertices", 3), _read(triangles, "polygon_index"), _read(triangles, "loops", 3)
-    rows = np.arange(len(F))[:, None]
-    turn = (np.argmin(F, axis=1)[:, None] + np.arange(3)) % 3
-    F, loops = F[rows, turn], loops[rows, turn]
-    # Sorted on the first two vertices, unique in a manifold, consistently oriented mesh; on all
-    # three (three times slower) where they are not.
-    key = F[:, 0].astype(np.int64) * max(1, len(mesh.vertices)) + F[:, 1]
-    order = np.argsort(key, kind="stable")
-    if (np.diff(key[order]) == 0).any():
-        order = np.lexsort(F.T[::-1])
-    return np.ascontiguousarray(F[order]), polygons[order], np.ascontiguousarray(loops[order])
+    return _read(mesh.loop_triangles, "vertices", 3)
 
 
 def loop_triangles(mesh):
     """The mesh's triangulation as Blender draws it, in a canonical order (the same for the same
     mesh in any session): (F (m, 3) int32, triangle_polygons (m,) int32)."""
-    F, polygons, _ = _canonical_loop_triangles(mesh)
-    return F, polygons
+    F = _loop_triangle_vertices(mesh)
+    turn, order = _canonical_order(F, len(mesh.vertices))
+    return np.take_along_axis(F, turn, axis=1)[order], _read(mesh.loop_triangles, "polygon_index")[order]
 
 
 def triangle_corners(mesh):
     """(m, 3) int32: the face corner (loop) of each corner of the triangles of loop_triangles(mesh),
     so that values[triangle_corners(mesh)] gives corner values (UV maps, corner colors) per triangle
     corner."""
-    return _canonical_loop_triangles(mesh)[2]
+    turn, order = _canonical_order(_loop_triangle_vertices(mesh), len(mesh.vertices))
+    return np.take_along_axis(_read(mesh.loop_triangles, "loops", 3), turn, axis=1)[order]
 
 
 def read_triangles(obj, depsgraph):
