@@ -1,5 +1,5 @@
 """Quad-dominant remeshing: Tessa's anisotropic remesher with quads, in its 6D-lift mode and in its
-Lp-CVT mode (p = 6, anisotropy 0: the Quad-dominant preset's), against Blender's QuadriFlow at the
+Lp-CVT mode (p = 6, anisotropy 0, quads within 90° ± 25°: the Quad-dominant preset's), against Blender's QuadriFlow at the
 same face count, on fandisk and Spot. For each result: quads, the quads' share of the area, the
 share of quad corners and of whole quads within 90° ± 25°, the largest deviation, the topology of
 its triangulation (non-manifold edges / genus), its Hausdorff distance to the input (% of the
@@ -67,7 +67,7 @@ def main():
     for name, vertices in CASES:
         V, F = tessa.read_mesh(f"{meshes}/{name}")
         rows = []
-        for method, options in (("Tessa quads", {}), ("Tessa Lp-CVT quads", dict(lp=6, anisotropy=0.0))):
+        for method, options in (("Tessa quads", {}), ("Tessa Lp-CVT quads", dict(lp=6, anisotropy=0.0, quad_angle=25.0))):
             start = time.perf_counter()
             W, (corners, sizes), _ = tessa.remesh_anisotropic(V, F, vertices=vertices, quads=True, report=False, **options)
             rows.append((method, W, corners, sizes, time.perf_counter() - start))

@@ -15,6 +15,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
     double anisotropy = 0;
     int lp = 0;
     bool quads = false;
+    double quad_angle = 30;
     std::string field;
   };
   auto args = std::make_shared<Arguments>();
@@ -44,8 +45,11 @@ void add_remesh_command(CLI::App& app, Context& context) {
                       "Directions for Lp-CVT to follow instead of the curvature: a .xyz or .txt file, one line 'x y z' "
                       "per triangle of IN (0 0 0: no preference; with --lp)")
       ->check(CLI::ExistingFile)->needs(lp);
-  command->add_flag("--quads", args->quads, "Quad-dominant output: pairs of triangles merged into quads along the curvature (with --anisotropy)")
-      ->needs(anisotropy);
+  auto* quads = command->add_flag("--quads", args->quads,
+                                  "Quad-dominant output: pairs of triangles merged into quads along the curvature (with --anisotropy)")
+                   ->needs(anisotropy);
+  command->add_option("--quad-angle", args->quad_angle, "Largest deviation of a quad's corners from 90° (degrees; with --quads)")
+      ->default_val(30.0)->check(CLI::Range(0.0, 90.0))->needs(quads);
   command->add_option("--seed", args->options.seed, "Random seed of the initial sampling")->default_val(1);
   command->add_flag("!--free-boundary", args->options.preserve_boundary, "Do not keep the boundary loops exactly");
   command->add_option("--threads", context.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
@@ -63,6 +67,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
         anisotropic.anisotropy = args->anisotropy;
         anisotropic.lp = args->lp;
         anisotropic.quads = args->quads;
+        anisotropic.quad_options.max_angle_deviation = args->quad_angle;
         if (!args->field.empty()) anisotropic.field = read_points(args->field).P;
         result = remesh_anisotropic(input, anisotropic, context.progress);
       } else {

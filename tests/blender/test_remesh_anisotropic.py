@@ -122,6 +122,24 @@ def test_presets_set_the_settings():
     assert (polygon_sizes(result) == 4).any()
 
 
+def test_quad_dominant_preset_makes_square_quads():
+    bt.open_sample("primitives.blend")
+    result = remeshed("Torus", vertices=1500, preset="QUAD_DOMINANT", new_object=True)
+    mesh = result.data
+    V = meshio.vertex_positions(mesh)
+    corner_vertex = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner_vertex)
+    loop_start, sizes = meshio.polygon_corners(mesh)
+    quads = corner_vertex[loop_start[sizes == 4][:, None] + np.arange(4)]
+    area = np.empty(len(mesh.polygons))
+    mesh.polygons.foreach_get("area", area)
+    assert area[sizes == 4].sum() > 0.85 * area.sum()
+    previous, here, following = (V[np.roll(quads, shift, axis=1)] for shift in (1, 0, -1))
+    u, w = previous - here, following - here
+    cosine = (u * w).sum(axis=2) / np.linalg.norm(u, axis=2) / np.linalg.norm(w, axis=2)
+    assert np.abs(np.degrees(np.arccos(cosine)) - 90).max() <= 25 + 1e-3
+
+
 def test_panel_button_runs_with_the_shown_settings():
     bt.open_sample("primitives.blend")
     bt.activate("Icosphere")

@@ -195,6 +195,32 @@ TEST(QuadDominant, GridOfSplitSquaresBecomesAllQuads) {
   }
 }
 
+TEST(QuadDominant, SmoothingSquaresAJitteredGrid) {
+  // The quads of a 10×10 grid with their interior corners moved by up to a third of a side: the
+  // relaxation, with the border fixed, brings back the squares.
+  const Mesh square = test::unit_square_grid(10);
+  const QuadDominantFaces quads = pair_triangles(square.V, square.F, {});
+  ASSERT_EQ(quads.quads, 100);
+  Eigen::MatrixXd V = square.V;
+  std::vector<char> fixed(size_t(V.rows()), 0);
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double x = V(v, 0), y = V(v, 1);
+    if (x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9) {
+      fixed[size_t(v)] = 1;
+      continue;
+    }
+    V(v, 0) += 0.033 * std::sin(37.0 * double(v));
+    V(v, 1) += 0.033 * std::cos(53.0 * double(v));
+  }
+  EXPECT_GT(quad_angle_deviation(V, quads), 20);
+  auto onto_plane = [](int, const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); };
+  smooth_polygons(V, quads, fixed, onto_plane, 100, 25);
+  EXPECT_LT(quad_angle_deviation(V, quads), 0.5);
+  EXPECT_EQ(V.col(2).cwiseAbs().maxCoeff(), 0);
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    if (fixed[size_t(v)]) EXPECT_EQ(V.row(v), square.V.row(v));
+}
+
 TEST(QuadDominant, RhombiOfEquilateralTrianglesAndCreasesStayTriangles) {
   // Equilateral pairs make 60°/120° rhombi, 30° away from square.
   const Mesh strip = test::mesh_of({{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(0.75), 0}, {1.5, std::sqrt(0.75), 0}},
@@ -209,25 +235,26 @@ TEST(QuadDominant, RhombiOfEquilateralTrianglesAndCreasesStayTriangles) {
   EXPECT_EQ(pair_triangles(fold.V, fold.F, {}).quads, 0);
 }
 
-// Lp-CVT's cells, squares along the principal directions when not stretched, pair into more quads.
-class QuadDominantTorus : public testing::TestWithParam<std::tuple<int, double, double>> {};
+// Lp-CVT's cells, squares along the principal directions when not stretched, pair into more quads,
+// and the relaxation of their quads makes most of them pass a bound of 25° (84% of the area without it).
+class QuadDominantTorus : public testing::TestWithParam<std::tuple<int, double, double, double>> {};
 
 TEST_P(QuadDominantTorus, IsAManifoldOfSquarishQuads) {
-  const auto [lp, anisotropy, min_quad_area] = GetParam();
+  const auto [lp, anisotropy, max_angle, min_quad_area] = GetParam();
   const Mesh torus = test::torus(96, 32);
   AnisotropicOptions options;
   options.vertices = 1500;
   options.anisotropy = anisotropy;
   options.lp = lp;
   options.quads = true;
-  options.quad_options.max_angle_deviation = 40;
+  options.quad_options.max_angle_deviation = max_angle;
   Progress progress;
   const RemeshResult result = remesh_anisotropic(torus, options, progress);
   const QuadDominantFaces& q = result.polygons;
   EXPECT_EQ(q.quads + q.triangles, q.polygon_sizes.size());
   EXPECT_EQ(2 * q.quads + q.triangles, result.mesh.F.rows());
   EXPECT_GT(q.quad_area_fraction, min_quad_area);
-  EXPECT_LE(quad_angle_deviation(result.mesh.V, q), 40 + 1e-9);
+  EXPECT_LE(quad_angle_deviation(result.mesh.V, q), max_angle + 1e-9);
   // Closed and manifold as polygons: every edge has two polygons, each using it once each way.
   const PolygonEdges edges = polygon_edges(q.corner_vertices, q.polygon_sizes, result.mesh.V.rows());
   std::vector<int> uses(size_t(edges.E.rows()), 0);
@@ -238,7 +265,8 @@ TEST_P(QuadDominantTorus, IsAManifoldOfSquarishQuads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RemeshAnisotropic, QuadDominantTorus,
-                         testing::Values(std::make_tuple(0, 0.04, 0.6), std::make_tuple(6, 0.0, 0.85)));
+                         testing::Values(std::make_tuple(0, 0.04, 40.0, 0.6), std::make_tuple(6, 0.0, 40.0, 0.85),
+                                         std::make_tuple(6, 0.0, 25.0, 0.9)));
 
 // Mean deviation of the quads' edges from the nearer of the directions `angle` and angle + 90° (in
 // the XY plane), in degrees.

@@ -135,6 +135,11 @@ def test_cli_anisotropy_and_quads(tmp_path):
     assert run.returncode == 0, run.stderr
     lp = json.loads(run.stdout)
     assert lp["genus"] == 1 and lp["nonmanifold_edges"] == 0 and lp["quad_area_pct"] > report["quad_area_pct"]
+    run = cli("remesh", source, tmp_path / "lp25.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--quads",
+              "--quad-angle", 25)
+    assert run.returncode == 0, run.stderr
+    strict = json.loads(run.stdout)
+    assert 20 < strict["quad_max_angle_deviation_deg"] <= 25 < lp["quad_max_angle_deviation_deg"]
     field = tmp_path / "field.xyz"
     np.savetxt(field, np.tile([0.0, 0.0, 1.0], (len(F), 1)))
     run = cli("remesh", source, tmp_path / "field.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--field", field)
@@ -146,7 +151,7 @@ def test_cli_anisotropy_and_quads(tmp_path):
     np.savetxt(field, np.ones((len(F) - 1, 3)))
     run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, "--anisotropy", 0, "--lp", 6, "--field", field)
     assert run.returncode == 1 and "one 3D direction per face" in run.stderr, run.stderr
-    for bad in (["--quads"], ["--lp", "6"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"],
+    for bad in (["--quads"], ["--lp", "6"], ["--anisotropy", "0", "--quad-angle", "25"], ["--anisotropy", "0.05", "--smoothing", "3"], ["--anisotropy", "-1"],
                 ["--anisotropy", "0.05", "--field", field]):
         run = cli("remesh", source, tmp_path / "bad.obj", "--vertices", 600, *bad)
         assert run.returncode == 2, (bad, run.stderr)

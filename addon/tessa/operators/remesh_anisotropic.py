@@ -16,7 +16,7 @@ Presets set the anisotropy, feature angle and quad options together:
 - Smooth: organic shapes (anisotropy 0.04, creases above 60°);
 - Mechanical: CAD parts with sharp edges (anisotropy 0.02, creases above 30°, sharp edges kept);
 - Quad-dominant: Lp-CVT with p = 6 and no stretch (anisotropy 0), whose square cells along the
-  principal directions pair into quads within 90° ± 35°.
+  principal directions, relaxed into squares, pair into quads within 90° ± 25°.
 """
 
 import bpy
@@ -28,7 +28,7 @@ from .remesh import RemeshOperator
 PRESETS = {
     "SMOOTH": dict(anisotropy=0.04, lp=0, feature_angle=60.0, use_sharp_edges=True, quads=False),
     "MECHANICAL": dict(anisotropy=0.02, lp=0, feature_angle=30.0, use_sharp_edges=True, quads=False),
-    "QUAD_DOMINANT": dict(anisotropy=0.0, lp=6, feature_angle=45.0, use_sharp_edges=True, quads=True, quad_angle=35.0),
+    "QUAD_DOMINANT": dict(anisotropy=0.0, lp=6, feature_angle=45.0, use_sharp_edges=True, quads=True, quad_angle=25.0),
 }
 
 

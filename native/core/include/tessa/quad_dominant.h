@@ -10,6 +10,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <vector>
 
 namespace tessa {
 
@@ -32,5 +34,16 @@ struct QuadDominantFaces {
 // preferred direction. Quads are listed where their first triangle was, triangles likewise.
 QuadDominantFaces pair_triangles(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::MatrixXd& directions,
                                  const QuadDominantOptions& options = {});
+
+// Moves each vertex that is not `fixed` toward the area-weighted mean of the centroids of the
+// polygons around it, within its tangent plane, then `project`s it back onto the surface,
+// `iterations` times: the relaxation of quad-mesh generators (Jakob et al., "Instant field-aligned
+// meshes", 2015), which turns a pairing's near-squares into squares as the polygon edges pull
+// evenly. A vertex where the polygons around it bend away from its normal by more than `max_bend`
+// degrees (the tip of a horn) stays, as the mean would pull the mesh off the tip. Each iteration
+// moves every vertex at once from the previous positions.
+void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, const std::vector<char>& fixed,
+                     const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project, int iterations,
+                     double max_bend);
 
 }  // namespace tessa

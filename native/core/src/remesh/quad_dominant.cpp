@@ -1,5 +1,7 @@
 #include "tessa/quad_dominant.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -131,6 +133,53 @@ QuadDominantFaces pair_triangles(const Eigen::MatrixXd& V, const Eigen::MatrixXi
   out.polygon_sizes = Eigen::Map<const Eigen::VectorXi>(sizes.data(), Eigen::Index(sizes.size()));
   out.quad_area_fraction = total_area > 0 ? quad_area / total_area : 0;
   return out;
+}
+
+void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, const std::vector<char>& fixed,
+                     const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project, int iterations,
+                     double max_bend) {
+  const double cos_max_bend = std::cos(max_bend * kDegree);
+  std::vector<int> start(size_t(polygons.polygon_sizes.size()) + 1, 0);
+  for (Eigen::Index p = 0; p < polygons.polygon_sizes.size(); ++p) start[size_t(p) + 1] = start[size_t(p)] + polygons.polygon_sizes[p];
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(V.rows(), 3), normal = Eigen::MatrixXd::Zero(V.rows(), 3);
+    Eigen::VectorXd weight = Eigen::VectorXd::Zero(V.rows());
+    std::vector<Eigen::Vector3d> polygon_normal(start.size() - 1);
+    for (size_t p = 0; p + 1 < start.size(); ++p) {
+      Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+      for (int c = start[p]; c < start[p + 1]; ++c) centroid += V.row(polygons.corner_vertices[c]);
+      centroid /= double(start[p + 1] - start[p]);
+      Eigen::Vector3d area_vector = Eigen::Vector3d::Zero();  // from the fan around the centroid
+      for (int c = start[p]; c < start[p + 1]; ++c) {
+        const int next = c + 1 < start[p + 1] ? c + 1 : start[p];
+        const Eigen::Vector3d u = (V.row(polygons.corner_vertices[c]) - centroid).transpose();
+        const Eigen::Vector3d w = (V.row(polygons.corner_vertices[next]) - centroid).transpose();
+        area_vector += 0.5 * u.cross(w);
+      }
+      const double area = area_vector.norm();
+      polygon_normal[p] = area > 0 ? Eigen::Vector3d(area_vector / area) : Eigen::Vector3d::Zero();
+      for (int c = start[p]; c < start[p + 1]; ++c) {
+        sum.row(polygons.corner_vertices[c]) += area * centroid;
+        normal.row(polygons.corner_vertices[c]) += area_vector.transpose();
+        weight[polygons.corner_vertices[c]] += area;
+      }
+    }
+    // Per vertex, the smallest cosine between its normal and those of its polygons.
+    Eigen::VectorXd flatness = Eigen::VectorXd::Ones(V.rows());
+    for (size_t p = 0; p + 1 < start.size(); ++p)
+      for (int c = start[p]; c < start[p + 1]; ++c) {
+        const int v = polygons.corner_vertices[c];
+        const Eigen::Vector3d n = normal.row(v).transpose();
+        if (n.norm() > 0) flatness[v] = std::min(flatness[v], polygon_normal[p].dot(n.normalized()));
+      }
+    tbb::parallel_for(Eigen::Index(0), V.rows(), [&](Eigen::Index v) {
+      if (fixed[size_t(v)] || !(weight[v] > 0) || flatness[v] < cos_max_bend) return;
+      Eigen::Vector3d move = (sum.row(v) / weight[v] - V.row(v)).transpose();
+      const Eigen::Vector3d n = normal.row(v).transpose();
+      if (n.norm() > 0) move -= move.dot(n) / n.squaredNorm() * n;
+      V.row(v) = project(int(v), V.row(v).transpose() + move).transpose();
+    });
+  }
 }
 
 }  // namespace tessa

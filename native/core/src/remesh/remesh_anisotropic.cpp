@@ -27,6 +27,11 @@ namespace {
 constexpr double kFlatAngle = 5.0;
 // Fewer faces than a tetrahedron's make no piece of surface.
 constexpr int kSmallestPiece = 4;
+// The relaxation of square cells' quads: rounds of a pairing within 90° ± this many degrees (with no
+// regard for the field, which the final pairing weighs), each followed by smoothing iterations of
+// the vertices where the surface bends by less than kRelaxationBend degrees.
+constexpr double kRelaxationPairing = 45, kRelaxationBend = 25;
+constexpr int kRelaxationRounds = 4, kRelaxationIterations = 5;
 
 // At each point of P (on the surface), the direction of the cross field (n×3, its length the
 // confidence) at the input vertex nearest to its closest point.
@@ -254,6 +259,19 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
     repair.max_distance = std::numeric_limits<double>::infinity();
     repair_small_angles(extracted.mesh.V, extracted.mesh.F, fixed, [&](int a, int b) { return extracted.is_locked(a, b); },
                         vertex_projection(surface, extracted), repair, progress);
+    // Square cells (Lp-CVT without stretching) give near-squares, which a relaxation over the quads
+    // of a looser pairing makes squarer, so that more of them pass the pairing's bound.
+    if (options.quads && options.lp != 0 && options.anisotropy == 0) {
+      QuadDominantOptions loose = options.quad_options;
+      loose.max_angle_deviation = std::max(loose.max_angle_deviation, kRelaxationPairing);
+      loose.alignment_weight = 0;
+      const auto project = vertex_projection(surface, extracted);
+      for (int round = 0; round < kRelaxationRounds; ++round) {
+        const QuadDominantFaces guide = pair_triangles(extracted.mesh.V, extracted.mesh.F, {}, loose);
+        smooth_polygons(extracted.mesh.V, guide, fixed, project, kRelaxationIterations, kRelaxationBend);
+      }
+      timer.end("quad relaxation");
+    }
     Mesh out = clean_mesh(extracted.mesh).mesh;
     if (options.quads) {
       result.polygons = pair_triangles(out.V, out.F, cross_field(surface, directions, out.V), options.quad_options);
