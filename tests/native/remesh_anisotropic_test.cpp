@@ -197,7 +197,7 @@ TEST(QuadDominant, GridOfSplitSquaresBecomesAllQuads) {
 
 TEST(QuadDominant, SmoothingSquaresAJitteredGrid) {
   // The quads of a 10×10 grid with their interior corners moved by up to a third of a side: the
-  // relaxation, with the border fixed, brings back the squares.
+  // relaxation brings back the squares; the border stays, fixed or not, and so do fixed vertices.
   const Mesh square = test::unit_square_grid(10);
   const QuadDominantFaces quads = pair_triangles(square.V, square.F, {});
   ASSERT_EQ(quads.quads, 100);
@@ -205,20 +205,27 @@ TEST(QuadDominant, SmoothingSquaresAJitteredGrid) {
   std::vector<char> fixed(size_t(V.rows()), 0);
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     const double x = V(v, 0), y = V(v, 1);
-    if (x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9) {
-      fixed[size_t(v)] = 1;
-      continue;
-    }
+    if (x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9) continue;
     V(v, 0) += 0.033 * std::sin(37.0 * double(v));
     V(v, 1) += 0.033 * std::cos(53.0 * double(v));
   }
+  const Eigen::MatrixXd jittered = V;
   EXPECT_GT(quad_angle_deviation(V, quads), 20);
   auto onto_plane = [](int, const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); };
   smooth_polygons(V, quads, fixed, onto_plane, 100, 25);
   EXPECT_LT(quad_angle_deviation(V, quads), 0.5);
   EXPECT_EQ(V.col(2).cwiseAbs().maxCoeff(), 0);
-  for (Eigen::Index v = 0; v < V.rows(); ++v)
-    if (fixed[size_t(v)]) EXPECT_EQ(V.row(v), square.V.row(v));
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double x = square.V(v, 0), y = square.V(v, 1);
+    if (x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9) EXPECT_EQ(V.row(v), square.V.row(v));
+  }
+  // A fixed vertex stays where it is, off the grid.
+  V = jittered;
+  const Eigen::Index middle = V.rows() / 2;
+  fixed[size_t(middle)] = 1;
+  smooth_polygons(V, quads, fixed, onto_plane, 100, 25);
+  EXPECT_EQ(V.row(middle), jittered.row(middle));
+  EXPECT_GT((jittered.row(middle) - square.V.row(middle)).norm(), 0.01);
 }
 
 TEST(QuadDominant, RhombiOfEquilateralTrianglesAndCreasesStayTriangles) {

@@ -39,9 +39,9 @@ QuadDominantFaces pair_triangles(const Eigen::MatrixXd& V, const Eigen::MatrixXi
 // polygons around it, within its tangent plane, then `project`s it back onto the surface,
 // `iterations` times: the relaxation of quad-mesh generators (Jakob et al., "Instant field-aligned
 // meshes", 2015), which turns a pairing's near-squares into squares as the polygon edges pull
-// evenly. A vertex where the polygons around it bend away from its normal by more than `max_bend`
-// degrees (the tip of a horn) stays, as the mean would pull the mesh off the tip. Each iteration
-// moves every vertex at once from the previous positions.
+// evenly. Vertices on the border stay, and so does a vertex where the polygons around it bend away
+// from its normal by more than `max_bend` degrees (the tip of a horn), as the mean would pull the
+// mesh off the tip. Each iteration moves every vertex at once from the previous positions.
 void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, const std::vector<char>& fixed,
                      const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project, int iterations,
                      double max_bend);

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <unordered_set>
 #include <vector>
 
 namespace tessa {
@@ -141,6 +142,18 @@ void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, cons
   const double cos_max_bend = std::cos(max_bend * kDegree);
   std::vector<int> start(size_t(polygons.polygon_sizes.size()) + 1, 0);
   for (Eigen::Index p = 0; p < polygons.polygon_sizes.size(); ++p) start[size_t(p) + 1] = start[size_t(p)] + polygons.polygon_sizes[p];
+  // Vertices on the border stay too: the mean of their polygons lies inside, and would erode it.
+  std::vector<char> stays = fixed;
+  std::unordered_set<uint64_t> directed;
+  auto key = [](int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); };
+  for (size_t p = 0; p + 1 < start.size(); ++p)
+    for (int c = start[p]; c < start[p + 1]; ++c)
+      directed.insert(key(polygons.corner_vertices[c], polygons.corner_vertices[c + 1 < start[p + 1] ? c + 1 : start[p]]));
+  for (size_t p = 0; p + 1 < start.size(); ++p)
+    for (int c = start[p]; c < start[p + 1]; ++c) {
+      const int a = polygons.corner_vertices[c], b = polygons.corner_vertices[c + 1 < start[p + 1] ? c + 1 : start[p]];
+      if (!directed.count(key(b, a))) stays[size_t(a)] = stays[size_t(b)] = 1;
+    }
   for (int iteration = 0; iteration < iterations; ++iteration) {
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(V.rows(), 3), normal = Eigen::MatrixXd::Zero(V.rows(), 3);
     Eigen::VectorXd weight = Eigen::VectorXd::Zero(V.rows());
@@ -173,7 +186,7 @@ void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, cons
         if (n.norm() > 0) flatness[v] = std::min(flatness[v], polygon_normal[p].dot(n.normalized()));
       }
     tbb::parallel_for(Eigen::Index(0), V.rows(), [&](Eigen::Index v) {
-      if (fixed[size_t(v)] || !(weight[v] > 0) || flatness[v] < cos_max_bend) return;
+      if (stays[size_t(v)] || !(weight[v] > 0) || flatness[v] < cos_max_bend) return;
       Eigen::Vector3d move = (sum.row(v) / weight[v] - V.row(v)).transpose();
       const Eigen::Vector3d n = normal.row(v).transpose();
       if (n.norm() > 0) move -= move.dot(n) / n.squaredNorm() * n;
