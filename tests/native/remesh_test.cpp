@@ -253,4 +253,27 @@ TEST(Remesh, SharedMeshesKeepTheirTopology) {
 }
 
 }  // namespace
+// Without boundary seeds the dual leaves gaps along the boundary; the loops that stand for the
+// input's stay open, the gaps close, and the boundary does not erode.
+TEST(RemeshIsotropic, FreeBoundariesKeepTheirLoops) {
+  const Mesh dome = test::grid(48, 12, true, false, [](double u, double v) {
+    const double azimuth = 2 * M_PI * u, polar = 0.2 + 0.4 * M_PI * v;
+    return Eigen::Vector3d(std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), std::cos(polar));
+  });
+  const Mesh ring = test::annulus(64, 8);
+  for (const Mesh* input : {&dome, &ring}) {
+    IsotropicOptions options;
+    options.vertices = 1500;
+    options.preserve_boundary = false;
+    Progress progress;
+    const RemeshResult result = remesh_isotropic(*input, options, progress);
+    const Topology expected = mesh_topology(input->F, input->V.rows()), got = mesh_topology(result.mesh.F, result.mesh.V.rows());
+    EXPECT_TRUE(result.topology_kept);
+    EXPECT_EQ(got.boundary_loops, expected.boundary_loops);
+    EXPECT_EQ(got.components, 1);
+    EXPECT_EQ(got.nonmanifold_edges, 0);
+    EXPECT_LT(*test::quality_of(result.mesh, input).hausdorff_pct_diag, 2.0);
+  }
+}
+
 }  // namespace tessa

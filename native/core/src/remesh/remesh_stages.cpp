@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -14,6 +15,7 @@
 #include "tessa/nearest_neighbors.h"
 #include "tessa/restricted_delaunay.h"
 #include "tessa/sizing.h"
+#include "tessa/topology.h"
 
 namespace tessa::remesh_stages {
 namespace {
@@ -401,6 +403,8 @@ std::vector<char> fixed_vertices(const Extracted& extracted, const Seeds& seeds)
   std::vector<char> fixed(size_t(extracted.mesh.V.rows()), 0);
   for (Eigen::Index s = 0; s < seeds.fixed_count; ++s)
     if (extracted.vertex_of_seed[s] >= 0) fixed[extracted.vertex_of_seed[s]] = 1;
+  for (size_t v = 0; v < extracted.free_boundary.size(); ++v)
+    if (extracted.free_boundary[v]) fixed[v] = 1;
   return fixed;
 }
 
@@ -480,10 +484,30 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
     vertex_facet.push_back(vertex_facet[size_t(copied_from[v])]);
     on_boundary.push_back(on_boundary[size_t(copied_from[v])]);
   }
-  if (options.preserve_boundary || surface.topology.boundary_loops == 0)
-    out.F = fill_boundary_gaps(
-        out.V, out.F, [&](int a, int b) { return boundary.count(edge_key(a, b)) > 0; },
-        [&](int v) { return on_boundary[v] != 0; });
+  // Free boundaries have no seeds of their own, and the dual leaves gaps along them: the longest
+  // loops, as many as the input has, stand for its boundary, and the others are gaps. The vertices
+  // of those loops stay where the dual put them, as smoothing would pull them inward.
+  if (!options.preserve_boundary && surface.topology.boundary_loops > 0) {
+    const std::vector<std::vector<int>> loops = boundary_loops(out.F);
+    std::vector<double> length(loops.size(), 0);
+    for (size_t l = 0; l < loops.size(); ++l)
+      for (size_t k = 0; k < loops[l].size(); ++k)
+        length[l] += (out.V.row(loops[l][k]) - out.V.row(loops[l][(k + 1) % loops[l].size()])).norm();
+    std::vector<size_t> order(loops.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return length[x] != length[y] ? length[x] > length[y] : x < y; });
+    order.resize(std::min(order.size(), size_t(surface.topology.boundary_loops)));
+    extracted.free_boundary.assign(size_t(out.V.rows()), 0);
+    for (size_t l : order)
+      for (size_t k = 0; k < loops[l].size(); ++k) {
+        boundary.insert(edge_key(loops[l][k], loops[l][(k + 1) % loops[l].size()]));
+        on_boundary[size_t(loops[l][k])] = 1;
+        extracted.free_boundary[size_t(loops[l][k])] = 1;
+      }
+  }
+  out.F = fill_boundary_gaps(
+      out.V, out.F, [&](int a, int b) { return boundary.count(edge_key(a, b)) > 0; },
+      [&](int v) { return on_boundary[v] != 0; });
   out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, kBubbleVertices);
   recover_edges(out.V, out.F, extracted.feature_edges);
   require_faces(out.F, count);

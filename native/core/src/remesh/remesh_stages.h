@@ -166,13 +166,16 @@ struct Extracted {
   std::vector<int> vertex_of_seed; // per seed, its main vertex (-1: none)
   std::vector<std::pair<int, int>> feature_edges;
   std::unordered_set<uint64_t> locked;  // edge keys of feature edges
+  // Free boundaries only: per vertex, whether it lies on a loop that stands for the input's boundary.
+  std::vector<char> free_boundary;
   bool is_locked(int a, int b) const;
 };
 
 // Throws InputError when the seeds made no face at all (too few for the surface).
 void require_faces(const Eigen::MatrixXi& F, Eigen::Index seeds);
 
-// Per vertex of the extracted mesh, whether it stands for a fixed seed (a corner or a feature seed).
+// Per vertex of the extracted mesh, whether it stands for a fixed seed (a corner or a feature seed)
+// or lies on a free boundary.
 std::vector<char> fixed_vertices(const Extracted& extracted, const Seeds& seeds);
 
 // Projection of a new position of vertex v onto the surface, near where v last was (its facet hint
