@@ -23,7 +23,8 @@ or mixed polygons, with its edges computed by the native engine; ``write_attribu
 ``write_uv_map``, ``write_polygon_values``, ``mark_sharp_edges`` and ``write_vertex_group`` add data
 to a mesh. Per-triangle values map to polygons with ``polygon_minimum``, and per-polygon values to
 face corners with ``corner_polygons``; ``triangle_corners`` gives the face corner of each corner of
-the triangles, to read corner values (UV maps, corner colors) per triangle corner.
+the triangles, to read corner values (UV maps, corner colors) per triangle corner
+(``loop_triangles_with_corners`` gives both at once).
 
 Errors in what callers pass (shapes, indices, names) raise tessa.InputError, before anything is
 created or changed.
@@ -148,26 +149,34 @@ def _canonical_order(F, vertex_count):
     return turn, order
 
 
-def _loop_triangle_vertices(mesh):
+def _canonical_loop_triangles(mesh, with_corners):
+    """(F, triangle_polygons, corners or None) of the loop triangles, in the canonical order."""
     if hasattr(mesh, "calc_loop_triangles"):
         mesh.calc_loop_triangles()
-    return _read(mesh.loop_triangles, "vertices", 3)
+    triangles = mesh.loop_triangles
+    F = _read(triangles, "vertices", 3)
+    turn, order = _canonical_order(F, len(mesh.vertices))
+    corners = np.take_along_axis(_read(triangles, "loops", 3), turn, axis=1)[order] if with_corners else None
+    return np.take_along_axis(F, turn, axis=1)[order], _read(triangles, "polygon_index")[order], corners
 
 
 def loop_triangles(mesh):
     """The mesh's triangulation as Blender draws it, in a canonical order (the same for the same
     mesh in any session): (F (m, 3) int32, triangle_polygons (m,) int32)."""
-    F = _loop_triangle_vertices(mesh)
-    turn, order = _canonical_order(F, len(mesh.vertices))
-    return np.take_along_axis(F, turn, axis=1)[order], _read(mesh.loop_triangles, "polygon_index")[order]
+    return _canonical_loop_triangles(mesh, False)[:2]
 
 
 def triangle_corners(mesh):
     """(m, 3) int32: the face corner (loop) of each corner of the triangles of loop_triangles(mesh),
     so that values[triangle_corners(mesh)] gives corner values (UV maps, corner colors) per triangle
     corner."""
-    turn, order = _canonical_order(_loop_triangle_vertices(mesh), len(mesh.vertices))
-    return np.take_along_axis(_read(mesh.loop_triangles, "loops", 3), turn, axis=1)[order]
+    return _canonical_loop_triangles(mesh, True)[2]
+
+
+def loop_triangles_with_corners(mesh):
+    """loop_triangles(mesh) and triangle_corners(mesh) from one read and one sort: (F,
+    triangle_polygons, corners)."""
+    return _canonical_loop_triangles(mesh, True)
 
 
 def read_triangles(obj, depsgraph):

@@ -233,8 +233,8 @@ class RemeshOperator(jobs.JobOperator):
         depsgraph = context.evaluated_depsgraph_get()
         with _object_mesh(obj, depsgraph, self.new_object) as mesh:
             V = meshio.vertex_positions(mesh)
-            F, triangle_polygons = meshio.loop_triangles(mesh)
-            corners = meshio.triangle_corners(mesh).ravel()
+            F, triangle_polygons, corners = meshio.loop_triangles_with_corners(mesh)
+            corners = corners.ravel()
             sharp = meshio.sharp_edges(mesh) if self.use_sharp_edges else np.zeros((0, 2), np.int32)
             corner_layers = [(Layer("uv_map", uv.name, "CORNER", "FLOAT2", 2),
                               meshio.read_uv_map(mesh, uv.name)[corners].astype(np.float64))

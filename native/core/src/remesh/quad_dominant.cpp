@@ -7,8 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
+
+#include "tessa/polygon_edges.h"
 
 namespace tessa {
 namespace {
@@ -142,18 +143,15 @@ void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, cons
   const double cos_max_bend = std::cos(max_bend * kDegree);
   std::vector<int> start(size_t(polygons.polygon_sizes.size()) + 1, 0);
   for (Eigen::Index p = 0; p < polygons.polygon_sizes.size(); ++p) start[size_t(p) + 1] = start[size_t(p)] + polygons.polygon_sizes[p];
-  // Vertices on the border stay too: the mean of their polygons lies inside, and would erode it.
+  auto next = [&](size_t p, int c) { return c + 1 < start[p + 1] ? c + 1 : start[p]; };
+  // Vertices on the border (an edge of one polygon) stay too: the mean of their polygons lies
+  // inside, and would erode it.
   std::vector<char> stays = fixed;
-  std::unordered_set<uint64_t> directed;
-  auto key = [](int a, int b) { return (uint64_t(uint32_t(a)) << 32) | uint32_t(b); };
-  for (size_t p = 0; p + 1 < start.size(); ++p)
-    for (int c = start[p]; c < start[p + 1]; ++c)
-      directed.insert(key(polygons.corner_vertices[c], polygons.corner_vertices[c + 1 < start[p + 1] ? c + 1 : start[p]]));
-  for (size_t p = 0; p + 1 < start.size(); ++p)
-    for (int c = start[p]; c < start[p + 1]; ++c) {
-      const int a = polygons.corner_vertices[c], b = polygons.corner_vertices[c + 1 < start[p + 1] ? c + 1 : start[p]];
-      if (!directed.count(key(b, a))) stays[size_t(a)] = stays[size_t(b)] = 1;
-    }
+  const PolygonEdges edges = polygon_edges(polygons.corner_vertices, polygons.polygon_sizes, V.rows());
+  std::vector<int> uses(size_t(edges.E.rows()), 0);
+  for (Eigen::Index c = 0; c < edges.corner_edge.size(); ++c) ++uses[size_t(edges.corner_edge[c])];
+  for (Eigen::Index e = 0; e < edges.E.rows(); ++e)
+    if (uses[size_t(e)] == 1) stays[size_t(edges.E(e, 0))] = stays[size_t(edges.E(e, 1))] = 1;
   for (int iteration = 0; iteration < iterations; ++iteration) {
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(V.rows(), 3), normal = Eigen::MatrixXd::Zero(V.rows(), 3);
     Eigen::VectorXd weight = Eigen::VectorXd::Zero(V.rows());
@@ -164,9 +162,8 @@ void smooth_polygons(Eigen::MatrixXd& V, const QuadDominantFaces& polygons, cons
       centroid /= double(start[p + 1] - start[p]);
       Eigen::Vector3d area_vector = Eigen::Vector3d::Zero();  // from the fan around the centroid
       for (int c = start[p]; c < start[p + 1]; ++c) {
-        const int next = c + 1 < start[p + 1] ? c + 1 : start[p];
         const Eigen::Vector3d u = (V.row(polygons.corner_vertices[c]) - centroid).transpose();
-        const Eigen::Vector3d w = (V.row(polygons.corner_vertices[next]) - centroid).transpose();
+        const Eigen::Vector3d w = (V.row(polygons.corner_vertices[next(p, c)]) - centroid).transpose();
         area_vector += 0.5 * u.cross(w);
       }
       const double area = area_vector.norm();
