@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <initializer_list>
+#include <tuple>
+#include <vector>
 
 #include "tessa/features.h"
 #include "tessa/io.h"
@@ -226,6 +228,72 @@ TEST(Features, SeedsOnAStraightCreaseAreEquallySpaced) {
   EXPECT_EQ(seeds.points.rows(), 8 + 4 * 11 + 8 * 3);
   for (const auto& [a, b] : seeds.edges)
     EXPECT_NEAR((seeds.points.row(a) - seeds.points.row(b)).norm(), 0.25, 1e-9);
+}
+
+// Hand-made curves over a handful of points, each chain straight: a (begin, end) pair of V's rows,
+// its corners at the ends, on sheet `sheet`.
+FeatureCurves straight_chains(const std::vector<std::tuple<int, int, bool, int>>& chains) {
+  FeatureCurves curves;
+  for (const auto& [begin, end, boundary, sheet] : chains) {
+    curves.chains.push_back({begin, end});
+    curves.closed.push_back(0);
+    curves.boundary.push_back(boundary);
+    curves.sheet.push_back(sheet);
+    curves.corners.push_back(begin);
+    curves.corners.push_back(end);
+  }
+  return curves;
+}
+
+double longest_edge(const FeatureSeeds& seeds) {
+  double longest = 0;
+  for (const auto& [a, b] : seeds.edges) longest = std::max(longest, (seeds.points.row(a) - seeds.points.row(b)).norm());
+  return longest;
+}
+
+// A crease ending 0.3 edges from a boundary: the boundary keeps all five seeds (0 to 4 along x)
+// and its four unit edges, the crease's end gives way. On another sheet (an eye in its socket) the
+// crease's end stays too.
+TEST(Features, TheEndOfACreaseGivesWayToABoundary) {
+  Eigen::MatrixXd V(4, 3);
+  V << 0, 0, 0, 4, 0, 0, 2, 0.3, 0, 2, 3.3, 0;
+  const FeatureSeeds same =
+      feature_seeds(V, straight_chains({{0, 1, true, 0}, {2, 3, false, 0}}), Eigen::VectorXd(), 1.0);
+  EXPECT_EQ(same.points.rows(), 5 + 3);  // the crease: seeds at y = 1.3, 2.3, 3.3
+  int boundary_edges = 0;
+  for (size_t e = 0; e < same.edges.size(); ++e) {
+    EXPECT_NEAR((same.points.row(same.edges[e].first) - same.points.row(same.edges[e].second)).norm(), 1.0, 1e-9);
+    boundary_edges += same.boundary_edge[e];
+  }
+  EXPECT_EQ(boundary_edges, 4);
+  const FeatureSeeds apart =
+      feature_seeds(V, straight_chains({{0, 1, true, 0}, {2, 3, false, 1}}), Eigen::VectorXd(), 1.0);
+  EXPECT_EQ(apart.points.rows(), 5 + 4);
+  EXPECT_EQ(apart.edges.size(), 4u + 3u);
+}
+
+// A crease from x = 0 to 2 whose middle seed another curve's corner crowds out: a crease this short
+// keeps no edge of length 2 across the gap unless asked to stay whole, and one six edges long keeps
+// it too; the corner, 0.3 from that edge, then gives way to it.
+TEST(Features, AShortCreaseLeavesAGapWhereItsSeedWasDropped) {
+  Eigen::MatrixXd V(5, 3);
+  V << 0, 0, 0, 2, 0, 0, 1, 0.3, 0, 1, 3.3, 0, 6, 0, 0;
+  const FeatureCurves short_crease = straight_chains({{0, 1, false, 0}, {2, 3, false, 0}});
+  const FeatureSeeds split = feature_seeds(V, short_crease, Eigen::VectorXd(), 1.0, false);
+  EXPECT_EQ(split.points.rows(), 2 + 4);
+  EXPECT_EQ(split.edges.size(), 3u);  // only the other curve's
+  EXPECT_NEAR(longest_edge(split), 1.0, 1e-9);
+  const FeatureSeeds whole = feature_seeds(V, short_crease, Eigen::VectorXd(), 1.0, true);
+  EXPECT_EQ(whole.points.rows(), 2 + 3);
+  EXPECT_EQ(whole.edges.size(), 1u + 2u);
+  EXPECT_NEAR(longest_edge(whole), 2.0, 1e-9);
+  V.row(2) << 3, 0.3, 0;
+  V.row(3) << 3, 3.3, 0;
+  const FeatureSeeds long_crease =
+      feature_seeds(V, straight_chains({{0, 4, false, 0}, {2, 3, false, 0}}), Eigen::VectorXd(), 1.0, false);
+  EXPECT_EQ(long_crease.points.rows(), 6 + 3);
+  EXPECT_EQ(long_crease.edges.size(), 5u + 2u);
+  EXPECT_NEAR(longest_edge(long_crease), 2.0, 1e-9);
 }
 
 // Suzanne's eyes are parts of their own whose rims sit in the head's sockets and touch the head at

@@ -333,11 +333,12 @@ struct Curve {
 }  // namespace
 
 FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves, const Eigen::VectorXd& density,
-                           double edge_length) {
+                           double edge_length, bool whole_creases) {
   std::vector<Eigen::Vector3d> points;
   std::vector<double> spacing;                // target spacing at each seed
   std::vector<std::vector<int>> chain_seeds;  // per chain, its seeds in order
-  std::vector<int> sheet;                     // per seed, its chain's sheet (-1: a corner, any sheet)
+  std::vector<int> sheet;                     // per seed, its chain's sheet (-1: any sheet)
+  std::vector<char> short_chain;              // per chain: shorter than kMinCreaseEdges local edges
   std::map<int, int> seed_of_corner;
   FeatureSeeds out;
   out.points.resize(0, 3);
@@ -369,6 +370,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
       count_integral.push_back(count_integral.back() + 0.5 * (size_density[k] + size_density[k - 1]) *
                                                            (curve.arc[k] - curve.arc[k - 1]));
     const double total = count_integral.back() / edge_length;
+    short_chain.push_back(total < kMinCreaseEdges);
     const int segments = std::max(closed ? 3 : 1, int(std::lround(total)));
     const int interior = closed ? segments : segments - 1;
     std::vector<double> s(static_cast<size_t>(interior));
@@ -411,13 +413,49 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
   }
   spacing.resize(points.size(), edge_length);
   sheet.resize(points.size(), -1);
+  // A corner is on the sheet of its chains (on any, where they differ).
+  std::vector<int> corner_sheet(points.size(), -2);
+  for (size_t c = 0; c < chain_seeds.size(); ++c) {
+    if (curves.closed[c] || c >= curves.sheet.size()) continue;
+    for (const int id : {chain_seeds[c].front(), chain_seeds[c].back()}) {
+      int& on = corner_sheet[size_t(id)];
+      on = on == -2 || on == curves.sheet[c] ? curves.sheet[c] : -1;
+    }
+  }
+  for (const auto& [v, seed] : seed_of_corner) sheet[size_t(seed)] = std::max(corner_sheet[size_t(seed)], -1);
   auto same_sheet = [&](size_t a, size_t b) { return sheet[a] < 0 || sheet[b] < 0 || sheet[a] == sheet[b]; };
   for (const auto& [v, seed] : seed_of_corner)
     spacing[seed] = edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
 
+  // The edges of chain c between the seeds that `kept` keeps: consecutive ones, across dropped ones
+  // on a boundary and on a long crease (a boundary must stay whole, and a long crease crisp: a CAD
+  // part's creases meeting at a sharp corner crowd each other there), not on a short one (a scan's
+  // fold, a nostril).
+  auto chain_edges = [&](size_t c, const auto& kept) {
+    std::vector<std::pair<int, int>> edges;
+    const bool whole = whole_creases || curves.boundary[c] || !short_chain[c];
+    int first = -1, previous = -1, count = 0;
+    bool gap = false, gap_before_first = false;
+    for (const int id : chain_seeds[c]) {
+      if (!kept(id)) {
+        gap = true;
+        continue;
+      }
+      if (id == previous) continue;
+      if (previous < 0) first = id, gap_before_first = gap;
+      else if (whole || !gap) edges.emplace_back(previous, id);
+      previous = id;
+      gap = false;
+      ++count;
+    }
+    if (curves.closed[c] && count > 2 && (whole || !(gap || gap_before_first))) edges.emplace_back(previous, first);
+    return edges;
+  };
+
   // Fixed seeds much closer than an edge length (parallel creases, a corner next to a curve)
-  // would pin thin triangles: of such pairs, keep corners first, then boundary seeds (the
-  // boundary must stay whole), then crease seeds.
+  // would pin thin triangles: of such pairs, keep the corners of boundaries first, then boundary
+  // seeds (the boundary must stay whole: the end of a crease beside it gives way, else the
+  // boundary edge would skip a seed and cut across the rim), then other corners, then crease seeds.
   Points all(Eigen::Index(points.size()), 3);
   for (size_t k = 0; k < points.size(); ++k) all.row(Eigen::Index(k)) = points[k].transpose();
   std::vector<int> new_index(points.size(), -1);
@@ -425,12 +463,12 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
     const PointIndex<3> index(all);
     std::vector<uint32_t> near(32);
     std::vector<double> near_d2(32);
-    std::vector<int> rank(points.size(), 2);  // 0 corner, 1 on a boundary, 2 on a crease
+    std::vector<int> rank(points.size(), 3);  // in that order, from 0
     std::vector<char> on_boundary(points.size(), 0);
-    for (const auto& [v, seed] : seed_of_corner) rank[seed] = 0;
     for (size_t c = 0; c < chain_seeds.size(); ++c)
       if (curves.boundary[c])
-        for (int id : chain_seeds[c]) rank[id] = std::min(rank[id], 1), on_boundary[id] = 1;
+        for (int id : chain_seeds[c]) rank[id] = 1, on_boundary[id] = 1;
+    for (const auto& [v, seed] : seed_of_corner) rank[seed] = on_boundary[seed] ? 0 : 2;
     std::vector<int> order(points.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank[a] < rank[b]; });
@@ -447,12 +485,8 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
     // boundary) would make a flat triangle with that edge's ends.
     std::vector<std::pair<int, int>> segments;
     for (size_t c = 0; c < chain_seeds.size(); ++c) {
-      int previous = -1;
-      for (int id : chain_seeds[c]) {
-        if (!accepted[id]) continue;
-        if (previous >= 0 && previous != id) segments.emplace_back(previous, id);
-        previous = id;
-      }
+      const auto edges = chain_edges(c, [&](int id) { return accepted[size_t(id)] != 0; });
+      segments.insert(segments.end(), edges.begin(), edges.end());
     }
     for (size_t k = 0; k < points.size(); ++k) {
       if (!accepted[k] || on_boundary[k]) continue;
@@ -476,11 +510,8 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
       if (new_index[k] >= 0) out.points.row(new_index[k]) = all.row(Eigen::Index(k));
   }
   for (size_t c = 0; c < chain_seeds.size(); ++c) {
-    std::vector<int> ids;
-    for (int id : chain_seeds[c])
-      if (new_index[id] >= 0 && (ids.empty() || ids.back() != new_index[id])) ids.push_back(new_index[id]);
-    for (size_t k = 0; k + 1 < ids.size(); ++k) out.edges.emplace_back(ids[k], ids[k + 1]);
-    if (curves.closed[c] && ids.size() > 2) out.edges.emplace_back(ids.back(), ids.front());
+    for (const auto& [a, b] : chain_edges(c, [&](int id) { return new_index[size_t(id)] >= 0; }))
+      out.edges.emplace_back(new_index[size_t(a)], new_index[size_t(b)]);
     out.boundary_edge.resize(out.edges.size(), curves.boundary[c]);
   }
   return out;

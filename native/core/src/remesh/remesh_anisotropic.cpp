@@ -224,14 +224,14 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
           return e.energy;
         };
       };
-      extracted = optimised_dual<3>(surface, positions(surface), options, energy_of, sizing, seeds, result, timer, progress);
+      extracted = optimised_dual<3>(surface, positions(surface), options, true, energy_of, sizing, seeds, result, timer, progress);
     } else {
       directions = field.direction1.array().colwise() * field.anisotropy.array();
       // The unit frame's diagonal is 1: the strength is the lift's scale.
       const Embedding embedding =
           normal_embedding(surface, field, surface_features(surface, options, curvature.radius), options.anisotropy);
       timer.end("curvature");
-      extracted = optimised_dual<6>(surface, embedding, options, {}, sizing, seeds, result, timer, progress);
+      extracted = optimised_dual<6>(surface, embedding, options, true, {}, sizing, seeds, result, timer, progress);
     }
     extracted.mesh.F = without_small_pieces(extracted.mesh.F, extracted.mesh.V.rows(), kSmallestPiece);
     require_faces(extracted.mesh.F, seeds.points.rows());

@@ -289,7 +289,7 @@ FeatureCurves surface_features(const Surface& surface, const RemeshOptions& opti
   return detect_features(surface.mesh.V, surface.mesh.F, sharp, feature_options);
 }
 
-Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options) {
+Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options, bool whole_creases) {
   const Mesh& mesh = surface.mesh;
   Sizing sizing;
   sizing.facet_area = embedded_facet_areas(embedding);
@@ -315,7 +315,7 @@ Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const Rem
 
   // Boundaries and creases get their seeds first; they stay fixed while the others move.
   const FeatureCurves curves = surface_features(surface, options, sizing.edge_length);
-  sizing.features = feature_seeds(mesh.V, curves, sizing.density, sizing.edge_length);
+  sizing.features = feature_seeds(mesh.V, curves, sizing.density, sizing.edge_length, whole_creases);
   const Eigen::Index fixed_count = sizing.features.points.rows();
   if (fixed_count >= target)
     throw InputError("the boundaries and creases alone need " + std::to_string(fixed_count) +
@@ -516,9 +516,9 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
 
 template <int D>
 Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
-                         const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
+                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
                          RemeshResult& result, PhaseTimer& timer, Progress& progress) {
-  sizing = plan_sizing(surface, embedding, options);
+  sizing = plan_sizing(surface, embedding, options, whole_creases);
   result.feature_vertices = sizing.features.points.rows();
   timer.end("setup");
   seeds = initial_seeds(surface, sizing, options.seed);
@@ -555,10 +555,10 @@ template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Sur
 template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&, const Seeds&,
                                    const RemeshOptions&, Progress&);
 
-template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&,
+template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                      const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&, RemeshResult&,
                                      PhaseTimer&, Progress&);
-template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&,
+template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                      const std::function<SeedEnergy<6>(const Sizing&)>&, Sizing&, Seeds&, RemeshResult&,
                                      PhaseTimer&, Progress&);
 

@@ -135,8 +135,8 @@ struct Sizing {
 
 // Uniform edge length from the target count over the embedded area, the density (feature size,
 // curvature adaptivity, the caller's weights), the count when an edge length is asked for instead,
-// and the feature seeds.
-Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options);
+// and the feature seeds (`whole_creases`: see feature_seeds).
+Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options, bool whole_creases);
 
 // Seeds on the surface: the feature seeds first (fixed), then free ones sampled with density.
 struct Seeds {
@@ -191,10 +191,12 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
 // The stages every remesher runs in its embedding, each timed: sizing ("setup"), initial seeds and
 // the restricted Voronoi diagram ("sampling"), Lloyd and L-BFGS on energy_of(sizing) (empty: the
 // CVT energy; "cvt") and the restricted Delaunay extraction ("extraction"). Fills `sizing` and
-// `seeds`.
+// `seeds`. The anisotropic remeshers keep every crease whole (`whole_creases`, see feature_seeds):
+// the 6D lift is split along the creases (the camel head's lift lost its topology without), and
+// Lp-CVT was tuned with whole creases.
 template <int D>
 Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
-                         const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
+                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
                          RemeshResult& result, PhaseTimer& timer, Progress& progress);
 
 extern template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&,
@@ -207,10 +209,10 @@ extern template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, co
                                           const Seeds&, const RemeshOptions&, Progress&);
 extern template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&,
                                           const Seeds&, const RemeshOptions&, Progress&);
-extern template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&,
+extern template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                             const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&,
                                             RemeshResult&, PhaseTimer&, Progress&);
-extern template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&,
+extern template Extracted optimised_dual<6>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                             const std::function<SeedEnergy<6>(const Sizing&)>&, Sizing&, Seeds&,
                                             RemeshResult&, PhaseTimer&, Progress&);
 
