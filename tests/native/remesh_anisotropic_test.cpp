@@ -121,6 +121,23 @@ TEST(RemeshAnisotropic, TorusWithHolesAndTwoComponents) {
   EXPECT_EQ(*q.genus, 2);  // genus summed over the components
 }
 
+// Suzanne's eyes sit in her head's sockets; the lift splits the sheet at their pupils, where the
+// normals turn fast, into small closed bubbles (12 and 9 vertices at 5,000, 15 at 8,000), which go:
+// she keeps her head and two eyes, each with its open rim, and her socket loops.
+TEST(RemeshAnisotropic, SuzanneKeepsHerPartsInTheLift) {
+  TESSA_SHARED_MESH_OR_SKIP(path, "suzanne.obj");
+  const Mesh suzanne = read_mesh(path);
+  for (const long long vertices : {2000, 5000}) {
+    const RemeshResult result = remesh(suzanne, vertices, 0.04);
+    const QualityReport q = test::quality_of(result.mesh);
+    EXPECT_TRUE(result.topology_kept) << vertices;
+    EXPECT_EQ(result.refinements, 0) << vertices;
+    EXPECT_EQ(q.components, 3) << vertices;
+    EXPECT_EQ(q.boundary_loops, 4) << vertices;
+    EXPECT_EQ(q.nonmanifold_edges, 0) << vertices;
+  }
+}
+
 TEST(RemeshAnisotropic, SharedMeshesKeepTheirTopology) {
   for (const std::string name : {"3holes.off", "camelhead.off", "fandisk.off", "bunny.off", "spot.obj"}) {
     const std::string path = test::shared_mesh_path(name);

@@ -142,13 +142,13 @@ SUZANNE = Path(__file__).resolve().parents[3] / "shared" / "data" / "meshes" / "
 
 @pytest.mark.skipif(not SUZANNE.is_file(), reason="needs the shared test mesh suzanne.obj (absent in a fresh clone)")
 def test_anisotropic_topology_advice_is_a_lower_anisotropy(tmp_path):
-    # Suzanne (507 vertices, eyes set into the head) at 5,000 vertices: the default 6D lift loses her
-    # topology and says what to lower; the weaker lift it suggests keeps her three parts and four
-    # boundary loops at the same count.
-    strong = tessa_cli("remesh", SUZANNE, tmp_path / "strong.obj", "--vertices", 5000, "--anisotropy", 0.04)
+    # Suzanne (507 vertices, eyes set into the head) at 1,000 vertices: the default 6D lift closes two
+    # of her boundary loops and says what to lower; the weaker lift it suggests keeps her three parts
+    # and four boundary loops at the same count.
+    strong = tessa_cli("remesh", SUZANNE, tmp_path / "strong.obj", "--vertices", 1000, "--anisotropy", 0.04)
     assert strong.returncode == 0, strong.stderr
     assert "topology differs" in strong.stderr and "or a lower --anisotropy" in strong.stderr
-    weak = tessa_cli("remesh", SUZANNE, tmp_path / "weak.obj", "--vertices", 5000, "--anisotropy", 0.005)
+    weak = tessa_cli("remesh", SUZANNE, tmp_path / "weak.obj", "--vertices", 1000, "--anisotropy", 0.005)
     assert weak.returncode == 0, weak.stderr
     assert "topology differs" not in weak.stderr
     report = json.loads(weak.stdout)

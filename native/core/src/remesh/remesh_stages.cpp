@@ -22,9 +22,12 @@ namespace {
 
 // Free seeds nearer to a feature curve than this fraction of its local spacing are dropped.
 constexpr double kCurveClearance = 0.4;
-// Closed components of at most this many vertices beyond the input's count are bubbles of the dual
-// (a sheet split off at a vertex and closed), not parts of the surface.
+// Closed components beyond the input's count of at most this many vertices, or this fraction of
+// the count, are bubbles of the dual (a sheet split off at a vertex and closed), not parts of the
+// surface: the region a sheet splits at (Suzanne's pupils in the 6D lift) holds more vertices as
+// the count grows.
 constexpr long long kBubbleVertices = 8;
+constexpr double kBubbleFraction = 0.005;
 
 uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -508,7 +511,8 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
   out.F = fill_boundary_gaps(
       out.V, out.F, [&](int a, int b) { return boundary.count(edge_key(a, b)) > 0; },
       [&](int v) { return on_boundary[v] != 0; });
-  out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, kBubbleVertices);
+  const long long bubble = std::max(kBubbleVertices, std::llround(kBubbleFraction * double(out.V.rows())));
+  out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, bubble);
   recover_edges(out.V, out.F, extracted.feature_edges);
   require_faces(out.F, count);
   return extracted;
