@@ -287,6 +287,14 @@ TEST(Features, AShortCreaseLeavesAGapWhereItsSeedWasDropped) {
   EXPECT_EQ(whole.points.rows(), 2 + 3);
   EXPECT_EQ(whole.edges.size(), 1u + 2u);
   EXPECT_NEAR(longest_edge(whole), 2.0, 1e-9);
+  // ... as does a short crease that goes on into a long one (a part's designed edges).
+  Eigen::MatrixXd joined(6, 3);
+  joined << V, 2, -60, 0;
+  const FeatureCurves into_long = straight_chains({{0, 1, false, 0}, {2, 3, false, 0}, {1, 5, false, 0}});
+  const FeatureSeeds network = feature_seeds(joined, into_long, Eigen::VectorXd(), 1.0, false);
+  EXPECT_EQ(network.points.rows(), 2 + 3 + 60);
+  EXPECT_EQ(network.edges.size(), 1u + 2u + 60u);
+  EXPECT_NEAR(longest_edge(network), 2.0, 1e-9);
   V.row(2) << 3, 0.3, 0;
   V.row(3) << 3, 3.3, 0;
   const FeatureSeeds long_crease =

@@ -46,10 +46,11 @@ struct FeatureSeeds {
 // uniform), the corners among them once each. Of seeds on one sheet closer than 0.7 of their
 // spacing, one stays: a corner of a boundary, else a boundary seed, else another corner (on the
 // sheet of its chains), else a crease seed. The edges join consecutive seeds of a chain, across
-// dropped ones too, except on a crease shorter than five edges unless `whole_creases`: there a
-// dropped seed leaves a gap, since an edge across it, twice as long as its neighbours, would pin
-// thin triangles (and free seeds follow a short crease as well). A remesher whose embedding is
-// split along the creases needs them whole.
+// dropped ones too, except on a crease shorter than five edges whose network (the creases joined
+// at their corners) is shorter than fifty, unless `whole_creases`: there a dropped seed leaves a
+// gap, since an edge across it, twice as long as its neighbours, would pin thin triangles (and
+// free seeds follow such a crease as well). A remesher whose embedding is split along the creases
+// needs them whole.
 FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves, const Eigen::VectorXd& density,
                            double edge_length, bool whole_creases = true);
 

@@ -23,6 +23,8 @@ constexpr double kPi = 3.14159265358979323846;
 // a piece shorter than five edges would come out as a few seeds pinning thin triangles.
 constexpr double kMinSpurEdges = 2;
 constexpr double kMinCreaseEdges = 5;
+// Crease networks this many edges long are a part's designed edges, to be kept crisp (feature_seeds).
+constexpr double kMinCrispNetworkEdges = 50;
 // Fixed seeds keep at least this fraction of the local edge length between them.
 constexpr double kMinSeedSpacing = 0.7;
 // ... and crease seeds at least this fraction of it from the edges of other curves.
@@ -338,7 +340,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
   std::vector<double> spacing;                // target spacing at each seed
   std::vector<std::vector<int>> chain_seeds;  // per chain, its seeds in order
   std::vector<int> sheet;                     // per seed, its chain's sheet (-1: any sheet)
-  std::vector<char> short_chain;              // per chain: shorter than kMinCreaseEdges local edges
+  std::vector<double> chain_edges_count;      // per chain, its length in local edge lengths
   std::map<int, int> seed_of_corner;
   FeatureSeeds out;
   out.points.resize(0, 3);
@@ -370,7 +372,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
       count_integral.push_back(count_integral.back() + 0.5 * (size_density[k] + size_density[k - 1]) *
                                                            (curve.arc[k] - curve.arc[k - 1]));
     const double total = count_integral.back() / edge_length;
-    short_chain.push_back(total < kMinCreaseEdges);
+    chain_edges_count.push_back(total);
     const int segments = std::max(closed ? 3 : 1, int(std::lround(total)));
     const int interior = closed ? segments : segments - 1;
     std::vector<double> s(static_cast<size_t>(interior));
@@ -427,13 +429,28 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves
   for (const auto& [v, seed] : seed_of_corner)
     spacing[seed] = edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
 
+  // Creases joined at their corners make networks: a CAD part's edges run for hundreds of edge
+  // lengths, a scan's folds or an animal's nostrils for a few dozen at most.
+  const size_t chains = chain_seeds.size();
+  UnionFind network(chains);
+  std::map<int, size_t> chain_at_corner;
+  for (size_t c = 0; c < chains; ++c) {
+    if (curves.boundary[c] || curves.closed[c]) continue;
+    for (const int v : {curves.chains[c].front(), curves.chains[c].back()}) {
+      const auto [it, first] = chain_at_corner.emplace(v, c);
+      if (!first) network.unite(int(c), int(it->second));
+    }
+  }
+  std::vector<double> network_edges_count(chains, 0.0);
+  for (size_t c = 0; c < chains; ++c) network_edges_count[size_t(network.find(int(c)))] += chain_edges_count[c];
+  auto crisp = [&](size_t c) { return network_edges_count[size_t(network.find(int(c)))] >= kMinCrispNetworkEdges; };
   // The edges of chain c between the seeds that `kept` keeps: consecutive ones, across dropped ones
-  // on a boundary and on a long crease (a boundary must stay whole, and a long crease crisp: a CAD
-  // part's creases meeting at a sharp corner crowd each other there), not on a short one (a scan's
-  // fold, a nostril).
+  // on a boundary (it must stay whole) and on a crease, unless the crease is short and its network
+  // small: there an edge twice as long as its neighbours would pin thin triangles, and the free
+  // seeds follow the crease as well.
   auto chain_edges = [&](size_t c, const auto& kept) {
     std::vector<std::pair<int, int>> edges;
-    const bool whole = whole_creases || curves.boundary[c] || !short_chain[c];
+    const bool whole = whole_creases || curves.boundary[c] || chain_edges_count[c] >= kMinCreaseEdges || crisp(c);
     int first = -1, previous = -1, count = 0;
     bool gap = false, gap_before_first = false;
     for (const int id : chain_seeds[c]) {
