@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "tessa/quality.h"
@@ -162,6 +163,25 @@ TEST(SmallAngleRepair, LockedEdgesAndFixedVerticesStay) {
       found = found || ((F.row(f).array() == 0).any() && (F.row(f).array() == spoke).any());
     EXPECT_TRUE(found) << "spoke " << spoke << " was flipped away";
   }
+}
+
+// The coarsest torus, 3 × 3 vertices: the ring around each edge's ends holds a third common
+// neighbour, so that no collapse keeps the surface manifold (the link condition). Its triangles are
+// poor, and what the repair does must leave a torus.
+TEST(SmallAngleRepair, CollapsesKeepTheLinkCondition) {
+  const Mesh torus = test::torus(3, 3);
+  Eigen::MatrixXd V = torus.V;
+  Eigen::MatrixXi F = torus.F;
+  std::vector<char> fixed(size_t(V.rows()), 0);
+  SmallAngleOptions options;
+  options.max_distance = std::numeric_limits<double>::infinity();
+  Progress progress;
+  repair_small_angles(V, F, fixed, nothing_locked, [](int, const Eigen::Vector3d& p) { return p; }, options, progress);
+  const Topology topology = mesh_topology(F, V.rows());
+  EXPECT_EQ(topology.nonmanifold_edges, 0);
+  EXPECT_EQ(topology.nonmanifold_vertices, 0);
+  EXPECT_EQ(euler_characteristic(F), 0);
+  EXPECT_EQ(F.rows(), 18);
 }
 
 TEST(SmallAngleRepair, CancelStops) {

@@ -235,6 +235,7 @@ bool Repair::collapse_shortest_edge(int f, std::vector<char>& alive) {
   std::vector<int> common;
   std::set_intersection(ring_p.begin(), ring_p.end(), ring_q.begin(), ring_q.end(), std::back_inserter(common));
   std::sort(opposite.begin(), opposite.end());
+  if (common != opposite) return false;
   for (int c : opposite)
     if (live(c).size() < (boundary_[c] ? 2u : 4u)) return false;
 
