@@ -224,7 +224,8 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
           return e.energy;
         };
       };
-      extracted = optimised_dual<3>(surface, positions(surface), options, true, energy_of, sizing, seeds, result, timer, progress);
+      extracted =
+          optimised_dual<3>(surface, positions(surface), options, true, energy_of, sizing, seeds, result, timer, progress);
     } else {
       directions = field.direction1.array().colwise() * field.anisotropy.array();
       // The unit frame's diagonal is 1: the strength is the lift's scale.

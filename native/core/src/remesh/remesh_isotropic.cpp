@@ -39,7 +39,8 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
     const Mesh& mesh = surface.mesh;
     Sizing sizing;
     Seeds seeds;
-    Extracted extracted = optimised_dual<3>(surface, positions(surface), options, false, {}, sizing, seeds, result, timer, progress);
+    Extracted extracted =
+        optimised_dual<3>(surface, positions(surface), options, false, {}, sizing, seeds, result, timer, progress);
 
     Mesh& out = extracted.mesh;
     std::vector<int>& vertex_facet = extracted.vertex_facet;

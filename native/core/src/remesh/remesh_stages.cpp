@@ -292,7 +292,8 @@ FeatureCurves surface_features(const Surface& surface, const RemeshOptions& opti
   return detect_features(surface.mesh.V, surface.mesh.F, sharp, feature_options);
 }
 
-Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options, bool whole_creases) {
+Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
+                   bool whole_creases) {
   const Mesh& mesh = surface.mesh;
   Sizing sizing;
   sizing.facet_area = embedded_facet_areas(embedding);
@@ -520,8 +521,8 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
 
 template <int D>
 Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
-                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
-                         RemeshResult& result, PhaseTimer& timer, Progress& progress) {
+                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of,
+                         Sizing& sizing, Seeds& seeds, RemeshResult& result, PhaseTimer& timer, Progress& progress) {
   sizing = plan_sizing(surface, embedding, options, whole_creases);
   result.feature_vertices = sizing.features.points.rows();
   timer.end("setup");

@@ -136,7 +136,8 @@ struct Sizing {
 // Uniform edge length from the target count over the embedded area, the density (feature size,
 // curvature adaptivity, the caller's weights), the count when an edge length is asked for instead,
 // and the feature seeds (`whole_creases`: see feature_seeds).
-Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options, bool whole_creases);
+Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
+                   bool whole_creases);
 
 // Seeds on the surface: the feature seeds first (fixed), then free ones sampled with density.
 struct Seeds {
@@ -193,11 +194,11 @@ Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& su
 // CVT energy; "cvt") and the restricted Delaunay extraction ("extraction"). Fills `sizing` and
 // `seeds`. The anisotropic remeshers keep every crease whole (`whole_creases`, see feature_seeds):
 // the 6D lift is split along the creases (the camel head's lift lost its topology without), and
-// Lp-CVT was tuned with whole creases.
+// Lp-CVT has been measured with whole creases only.
 template <int D>
 Extracted optimised_dual(const Surface& surface, const Embedding& embedding, const RemeshOptions& options,
-                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of, Sizing& sizing, Seeds& seeds,
-                         RemeshResult& result, PhaseTimer& timer, Progress& progress);
+                         bool whole_creases, const std::function<SeedEnergy<D>(const Sizing&)>& energy_of,
+                         Sizing& sizing, Seeds& seeds, RemeshResult& result, PhaseTimer& timer, Progress& progress);
 
 extern template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&,
                                        const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&,
