@@ -312,6 +312,21 @@ TEST(Remesh, SuzanneKeepsHerEyesApartAndOpen) {
   expect_kept_at_first_try(read_mesh(path), {1000, 2000, 4000, 10000}, 3, 4, 10);
 }
 
+// At 6,000 vertices three free seeds on Suzanne's ear sit between four seeds of its rim crease,
+// 0.44 of their spacing away from it: each cell crosses the crease and comes in a piece on either
+// sheet, and the rim edges had a face on neither side. The gap between the copies of the rim was
+// closed with a pair of flat triangles (0.1°, Q 0.002); such seeds are now moved off the crease.
+TEST(Remesh, FreeSeedsAcrossACreaseMoveOffIt) {
+  TESSA_SHARED_MESH_OR_SKIP(path, "suzanne.obj");
+  const RemeshResult result = remesh(read_mesh(path), 6000);
+  const QualityReport q = test::quality_of(result.mesh);
+  EXPECT_EQ(q.nonmanifold_edges, 0);
+  EXPECT_EQ(q.components, 3);
+  EXPECT_EQ(q.boundary_loops, 4);
+  EXPECT_GE(q.min_angle_deg, 15.0);
+  EXPECT_GE(q.q_min, 0.3);
+}
+
 TEST(Remesh, SharedMeshesKeepTheirTopology) {
   for (const auto& [name, vertices] : std::vector<std::pair<std::string, long long>>{
            {"3holes.off", 2000}, {"camelhead.off", 2000}, {"fandisk.off", 2000}}) {

@@ -22,6 +22,12 @@ namespace {
 
 // Free seeds nearer to a feature curve than this fraction of its local spacing are dropped.
 constexpr double kCurveClearance = 0.4;
+// Within half the spacing of two consecutive feature seeds a and b, a free seed sees them at an
+// obtuse angle and its cell covers the curve between them. Where that cell comes in pieces (a
+// sharp crease: a piece on either sheet), the edge (a, b) gets a face on neither side, and the
+// seed is moved out to a little more than half the spacing.
+constexpr double kCrossingClearance = 0.5;
+constexpr double kClearedDistance = 0.55;
 // Closed components beyond the input's count of at most this many vertices, or this fraction of
 // the count, are bubbles of the dual (a sheet split off at a vertex and closed), not parts of the
 // surface: the region a sheet splits at (Suzanne's pupils in the 6D lift) holds more vertices as
@@ -122,12 +128,17 @@ double density_weighted_area(const Mesh& mesh, const Eigen::VectorXd& facet_area
   return total;
 }
 
-// Free seeds that the projection put onto a feature curve (a convex crease attracts the projections
-// of the points inside its wedge) only duplicate the curve's own seeds: they would make flat
-// triangles along it. Returns, per seed, whether it is such a seed.
-std::vector<char> seeds_on_features(const Points3& seeds, Eigen::Index fixed_count, const FeatureSeeds& features) {
-  std::vector<char> on_curve(size_t(seeds.rows()), 0);
-  if (fixed_count == 0 || features.edges.empty()) return on_curve;
+// Per seed, the nearest point on the segments between consecutive feature seeds near it (free
+// seeds only).
+struct NearestSegment {
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+  double length = 0;                    // of the segment
+  double relative_distance = HUGE_VAL;  // from the seed to the foot, over the length
+};
+std::vector<NearestSegment> nearest_feature_segments(const Points3& seeds, Eigen::Index fixed_count,
+                                                     const FeatureSeeds& features) {
+  std::vector<NearestSegment> nearest_segment(size_t(seeds.rows()));
+  if (fixed_count == 0 || features.edges.empty()) return nearest_segment;
   std::vector<std::vector<int>> incident(static_cast<size_t>(fixed_count));
   for (size_t e = 0; e < features.edges.size(); ++e) {
     incident[features.edges[e].first].push_back(int(e));
@@ -140,14 +151,18 @@ std::vector<char> seeds_on_features(const Points3& seeds, Eigen::Index fixed_cou
     uint32_t nearest[4];
     double squared[4];
     const int found = index.nearest(p.data(), 4, nearest, squared);
-    for (int q = 0; q < found && !on_curve[i]; ++q)
+    NearestSegment& best = nearest_segment[size_t(i)];
+    for (int q = 0; q < found; ++q)
       for (int e : incident[nearest[q]]) {
         const Eigen::Vector3d a = seeds.row(features.edges[e].first).transpose(), b = seeds.row(features.edges[e].second).transpose();
-        const double t = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-300), 0.0, 1.0);
-        if ((a + t * (b - a) - p).norm() < kCurveClearance * (b - a).norm()) on_curve[i] = 1;
+        const double length = (b - a).norm();
+        const double t = std::clamp((p - a).dot(b - a) / std::max(length * length, 1e-300), 0.0, 1.0);
+        const Eigen::Vector3d foot = a + t * (b - a);
+        const double relative = (foot - p).norm() / std::max(length, 1e-300);
+        if (relative < best.relative_distance) best = {foot, length, relative};
       }
   });
-  return on_curve;
+  return nearest_segment;
 }
 
 // The point of the embedding over a point of facet f with barycentric coordinates b.
@@ -156,6 +171,34 @@ Eigen::Matrix<double, 1, D> lift(const Embedding& embedding, int f, const Eigen:
   Eigen::Matrix<double, 1, D> x = Eigen::Matrix<double, 1, D>::Zero();
   for (int k = 0; k < 3; ++k) x += b[k] * embedding.points.row(embedding.F(f, k));
   return x;
+}
+
+// Moves the free seeds whose cells cross a crease (see kCrossingClearance) out to kClearedDistance
+// of the crease's spacing, in `seeds` and `rvd`; `rdt` is their dual. Returns whether any moved.
+template <int D>
+bool move_seeds_off_creases(const RestrictedDelaunay& rdt, const Surface& surface, const Embedding& embedding,
+                            const FeatureSeeds& features, Seeds& seeds, RestrictedVoronoiDiagram<D>& rvd) {
+  const Eigen::Index count = seeds.points.rows();
+  std::vector<int> pieces(size_t(count), 0);
+  for (int s : rdt.seed)
+    if (s < count) ++pieces[size_t(s)];
+  const std::vector<NearestSegment> nearest_segment = nearest_feature_segments(seeds.points, seeds.fixed_count, features);
+  typename RestrictedVoronoiDiagram<D>::Points lifted = rvd.seeds();
+  bool moved = false;
+  for (Eigen::Index i = seeds.fixed_count; i < count; ++i) {
+    const NearestSegment& segment = nearest_segment[size_t(i)];
+    if (pieces[size_t(i)] < 2 || !(segment.relative_distance < kCrossingClearance)) continue;
+    const Eigen::Vector3d away = (seeds.points.row(i).transpose() - segment.foot).normalized();
+    const ClosestPoint::Hit hit =
+        surface.projection(segment.foot + kClearedDistance * segment.length * away, seeds.facet[size_t(i)]);
+    seeds.facet[size_t(i)] = hit.facet;
+    seeds.points.row(i) = hit.point.transpose();
+    lifted.row(i) = lift<D>(embedding, hit.facet, hit.barycentric);
+    lifted.row(i).template head<3>() = hit.point.transpose();
+    moved = true;
+  }
+  if (moved) rvd.set_seeds(lifted);
+  return moved;
 }
 
 // The lifts of the point p of the surface through each facet around the facet it lies on (that
@@ -384,10 +427,13 @@ void optimise_seeds(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, co
   Points lifted = std::move(optimised.seeds);
   if (options.project) project(lifted);
   seeds.points = lifted.topRows(count).template leftCols<3>();
-  const std::vector<char> redundant = seeds_on_features(seeds.points, fixed_count, sizing.features);
+  // Free seeds that the projection put onto a feature curve (a convex crease attracts the
+  // projections of the points inside its wedge) only duplicate the curve's own seeds: they would
+  // make flat triangles along it.
+  const std::vector<NearestSegment> nearest_segment = nearest_feature_segments(seeds.points, fixed_count, sizing.features);
   Eigen::Index kept = 0;
   for (Eigen::Index i = 0; i < count; ++i) {
-    if (redundant[i]) continue;
+    if (nearest_segment[size_t(i)].relative_distance < kCurveClearance) continue;
     lifted.row(kept) = lifted.row(i);
     seeds.facet[size_t(kept)] = seeds.facet[size_t(i)];
     seeds.fixed[size_t(kept)] = seeds.fixed[size_t(i)];
@@ -422,16 +468,20 @@ std::function<Eigen::Vector3d(int, const Eigen::Vector3d&)> vertex_projection(co
 }
 
 template <int D>
-Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Sizing& sizing,
-                       const Seeds& seeds, const RemeshOptions& options, Progress& progress) {
+Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Embedding& embedding,
+                       const Sizing& sizing, Seeds& seeds, const RemeshOptions& options, Progress& progress) {
   const Eigen::Index count = seeds.points.rows();
-  RestrictedDelaunayOptions rdt_options;
-  rdt_options.whole = seeds.fixed;
-  rdt_options.whole.resize(size_t(rvd.seeds().rows()), 1);
-  rdt_options.facet_triangles = surface.mesh.F;  // the embedding may split vertices
-  // Feature seeds stay where the curves put them, where a nearby sheet can take most of their cell.
-  rdt_options.seed_facets.assign(seeds.facet.begin(), seeds.facet.begin() + seeds.fixed_count);
-  const RestrictedDelaunay rdt = restricted_delaunay_triangulation<D>(rvd, rdt_options, progress);
+  auto dual = [&] {
+    RestrictedDelaunayOptions rdt_options;
+    rdt_options.whole = seeds.fixed;
+    rdt_options.whole.resize(size_t(rvd.seeds().rows()), 1);
+    rdt_options.facet_triangles = surface.mesh.F;  // the embedding may split vertices
+    // Feature seeds stay where the curves put them, where a nearby sheet can take most of their cell.
+    rdt_options.seed_facets.assign(seeds.facet.begin(), seeds.facet.begin() + seeds.fixed_count);
+    return restricted_delaunay_triangulation<D>(rvd, rdt_options, progress);
+  };
+  RestrictedDelaunay rdt = dual();
+  if (move_seeds_off_creases<D>(rdt, surface, embedding, sizing.features, seeds, rvd)) rdt = dual();
   Extracted extracted;
   Mesh& out = extracted.mesh;
   extracted.vertex_of_seed.assign(size_t(count), -1);
@@ -533,7 +583,7 @@ Extracted optimised_dual(const Surface& surface, const Embedding& embedding, con
   optimise_seeds<D>(rvd, surface, embedding, sizing, options, seeds, result, progress,
                     energy_of ? energy_of(sizing) : SeedEnergy<D>());
   timer.end("cvt");
-  Extracted extracted = extract_mesh<D>(rvd, surface, sizing, seeds, options, progress);
+  Extracted extracted = extract_mesh<D>(rvd, surface, embedding, sizing, seeds, options, progress);
   timer.end("extraction");
   return extracted;
 }
@@ -555,10 +605,10 @@ template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surface&, co
                                 const RemeshOptions&, Seeds&, RemeshResult&, Progress&, const SeedEnergy<3>&);
 template void optimise_seeds<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&, const Sizing&,
                                 const RemeshOptions&, Seeds&, RemeshResult&, Progress&, const SeedEnergy<6>&);
-template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Surface&, const Sizing&, const Seeds&,
-                                   const RemeshOptions&, Progress&);
-template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&, const Seeds&,
-                                   const RemeshOptions&, Progress&);
+template Extracted extract_mesh<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&, const Sizing&,
+                                   Seeds&, const RemeshOptions&, Progress&);
+template Extracted extract_mesh<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&, const Sizing&,
+                                   Seeds&, const RemeshOptions&, Progress&);
 
 template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                      const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&, RemeshResult&,

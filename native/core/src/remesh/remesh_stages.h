@@ -184,10 +184,12 @@ std::vector<char> fixed_vertices(const Extracted& extracted, const Seeds& seeds)
 std::function<Eigen::Vector3d(int, const Eigen::Vector3d&)> vertex_projection(const Surface& surface, Extracted& extracted);
 
 // The restricted Delaunay triangulation of the seeds in `rvd`, the further lifts of a seed merged
-// into its vertex, made manifold, its boundary gaps closed and its feature edges recovered.
+// into its vertex, made manifold, its boundary gaps closed and its feature edges recovered. A free
+// seed whose cell crosses a crease (in pieces, within half an edge of it) is first moved off it, in
+// `seeds` and `rvd`.
 template <int D>
-Extracted extract_mesh(const RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Sizing& sizing,
-                       const Seeds& seeds, const RemeshOptions& options, Progress& progress);
+Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Embedding& embedding,
+                       const Sizing& sizing, Seeds& seeds, const RemeshOptions& options, Progress& progress);
 
 // The stages every remesher runs in its embedding, each timed: sizing ("setup"), initial seeds and
 // the restricted Voronoi diagram ("sampling"), Lloyd and L-BFGS on energy_of(sizing) (empty: the
@@ -206,10 +208,10 @@ extern template void optimise_seeds<3>(RestrictedVoronoiDiagram<3>&, const Surfa
 extern template void optimise_seeds<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&,
                                        const Sizing&, const RemeshOptions&, Seeds&, RemeshResult&, Progress&,
                                        const SeedEnergy<6>&);
-extern template Extracted extract_mesh<3>(const RestrictedVoronoiDiagram<3>&, const Surface&, const Sizing&,
-                                          const Seeds&, const RemeshOptions&, Progress&);
-extern template Extracted extract_mesh<6>(const RestrictedVoronoiDiagram<6>&, const Surface&, const Sizing&,
-                                          const Seeds&, const RemeshOptions&, Progress&);
+extern template Extracted extract_mesh<3>(RestrictedVoronoiDiagram<3>&, const Surface&, const Embedding&,
+                                          const Sizing&, Seeds&, const RemeshOptions&, Progress&);
+extern template Extracted extract_mesh<6>(RestrictedVoronoiDiagram<6>&, const Surface&, const Embedding&,
+                                          const Sizing&, Seeds&, const RemeshOptions&, Progress&);
 extern template Extracted optimised_dual<3>(const Surface&, const Embedding&, const RemeshOptions&, bool,
                                             const std::function<SeedEnergy<3>(const Sizing&)>&, Sizing&, Seeds&,
                                             RemeshResult&, PhaseTimer&, Progress&);
