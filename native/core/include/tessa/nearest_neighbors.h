@@ -27,6 +27,9 @@ class PointIndex {
   // The k nearest points, closest first: writes min(k, size) indices and squared distances and
   // returns their number.
   int nearest(const double* query, int k, uint32_t* indices, double* squared_distances) const;
+  // The same among the points nearer than sqrt(squared_radius) only: far faster than the above
+  // when few points are that near, as the search never looks farther.
+  int nearest(const double* query, int k, double squared_radius, uint32_t* indices, double* squared_distances) const;
   // All points within sqrt(squared_radius) of `query`, closest first, as (index, squared distance).
   void within(const double* query, double squared_radius, std::vector<std::pair<uint32_t, double>>& found) const;
   Eigen::Index size() const { return points_.rows(); }

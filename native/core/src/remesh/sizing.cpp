@@ -60,9 +60,9 @@ Eigen::VectorXd feature_size(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
       const Eigen::Vector3d centre = p + side * r * n;
       uint32_t nearest[8];
       double squared[8];
-      const int found = index.nearest(centre.data(), 8, nearest, squared);
+      const int found = index.nearest(centre.data(), 8, 0.81 * r * r, nearest, squared);
       for (int q = 0; q < found; ++q)
-        if (squared[q] < 0.81 * r * r && sample_normals.row(nearest[q]).dot(n) < kOpposing) return false;
+        if (sample_normals.row(nearest[q]).dot(n) < kOpposing) return false;
       return true;
     };
     double smallest = max_size;

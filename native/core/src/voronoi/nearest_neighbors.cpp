@@ -47,6 +47,17 @@ int PointIndex<D>::nearest(const double* query, int k, uint32_t* indices, double
 }
 
 template <int D>
+int PointIndex<D>::nearest(const double* query, int k, double squared_radius, uint32_t* indices,
+                           double* squared_distances) const {
+  if (k <= 0) return 0;
+  nanoflann::KNNResultSet<double, uint32_t> result{uint32_t(k)};
+  result.init(indices, squared_distances);
+  squared_distances[k - 1] = squared_radius;  // the worst distance the search still looks at
+  tree_->index.findNeighbors(result, query, nanoflann::SearchParams());
+  return int(result.size());
+}
+
+template <int D>
 void PointIndex<D>::within(const double* query, double squared_radius, std::vector<std::pair<uint32_t, double>>& found) const {
   found.clear();
   nanoflann::SearchParams params;
