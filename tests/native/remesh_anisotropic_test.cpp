@@ -138,6 +138,33 @@ TEST(RemeshAnisotropic, SuzanneKeepsHerPartsInTheLift) {
   }
 }
 
+// Pairs of faces across an edge that fold back onto each other (bending by more than 150°).
+int folded_edges(const Mesh& m) {
+  const std::vector<int> partner = edge_partners(triangle_edges(m.F, m.V.rows()));
+  auto normal = [&](int f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    return Eigen::Vector3d((b - a).cross(c - a).normalized());
+  };
+  int folds = 0;
+  for (int c = 0; c < int(partner.size()); ++c)
+    if (partner[size_t(c)] > c && normal(c / 3).dot(normal(partner[size_t(c)] / 3)) < std::cos(150.0 * M_PI / 180.0))
+      ++folds;
+  return folds;
+}
+
+// Fandisk has no edge that bends by more than 150°. Where a row of the lift's seeds had faces on
+// neither side, the gap filling closed each side with flat triangles between the seeds' copies,
+// folded onto the others: 16 such edges at 2,000 vertices, 0.54% from the input where it is 0.33%
+// elsewhere. The copies now close the gap themselves.
+TEST(RemeshAnisotropic, FandiskComesOutWithoutFolds) {
+  TESSA_SHARED_MESH_OR_SKIP(path, "fandisk.off");
+  const Mesh fandisk = read_mesh(path);
+  ASSERT_EQ(folded_edges(fandisk), 0);
+  const Mesh out = remesh(fandisk, 2000, 0.04).mesh;
+  EXPECT_EQ(folded_edges(out), 0);
+  EXPECT_LT(*test::quality_of(out, &fandisk).hausdorff_pct_diag, 0.4);
+}
+
 TEST(RemeshAnisotropic, SharedMeshesKeepTheirTopology) {
   for (const std::string name : {"3holes.off", "camelhead.off", "fandisk.off", "bunny.off", "spot.obj"}) {
     const std::string path = test::shared_mesh_path(name);

@@ -121,6 +121,48 @@ TEST(MeshRepair, ALoopWithOneAnchorIsFilledWhole) {
     EXPECT_TRUE(F(f, 0) != F(f, 1) && F(f, 1) != F(f, 2) && F(f, 2) != F(f, 0)) << f;
 }
 
+// A 5×5 grid with a slit along the middle of row y = 0.6, from x = 0.2 to 0.8: the faces above it
+// use copies of its two inner vertices, as a dual whose seeds there have faces on neither side.
+// The slit is one loop, 0.2 → 0.4 → 0.6 → 0.8 → 0.6' → 0.4'; the copies close it up again
+// without a triangle added, where ear clipping alone fills it with flat ones.
+TEST(MeshRepair, CopiesOnALoopCloseItsSlit) {
+  Mesh slit = test::unit_square_grid(5);
+  auto at = [&](double x, double y) {
+    for (Eigen::Index v = 0; v < slit.V.rows(); ++v)
+      if ((slit.V.row(v) - Eigen::RowVector3d(x, y, 0)).norm() < 1e-9) return int(v);
+    return -1;
+  };
+  const int inner[2] = {at(0.4, 0.6), at(0.6, 0.6)};
+  ASSERT_GE(std::min(inner[0], inner[1]), 0);
+  const int n = int(slit.V.rows());
+  std::vector<int> origin(size_t(n) + 2);
+  for (int v = 0; v < n; ++v) origin[size_t(v)] = v;
+  slit.V.conservativeResize(n + 2, 3);
+  for (int c = 0; c < 2; ++c) slit.V.row(n + c) = slit.V.row(inner[c]), origin[size_t(n + c)] = inner[c];
+  for (Eigen::Index f = 0; f < slit.F.rows(); ++f) {
+    const double y = (slit.V(slit.F(f, 0), 1) + slit.V(slit.F(f, 1), 1) + slit.V(slit.F(f, 2), 1)) / 3;
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 2; ++c)
+        if (y > 0.6 && slit.F(f, k) == inner[c]) slit.F(f, k) = n + c;
+  }
+  ASSERT_EQ(mesh_topology(slit.F, slit.V.rows()).boundary_loops, 2);
+  auto on_rim = [&](int v) {
+    const double x = slit.V(v, 0), y = slit.V(v, 1);
+    return x < 1e-9 || y < 1e-9 || x > 1 - 1e-9 || y > 1 - 1e-9;
+  };
+  auto keep = [&](int a, int b) { return on_rim(a) && on_rim(b); };
+  const Eigen::MatrixXi closed = fill_boundary_gaps(slit.V, slit.F, keep, on_rim, origin);
+  EXPECT_EQ(closed.rows(), slit.F.rows());
+  const Topology t = mesh_topology(closed, slit.V.rows());
+  EXPECT_EQ(t.boundary_loops, 1);
+  EXPECT_EQ(t.nonmanifold_edges, 0);
+  EXPECT_EQ(t.genus, 0);
+  EXPECT_FALSE((closed.array() >= n).any());  // the copies are merged into their originals
+  // Without the copies known, the slit is filled: with four triangles of no area.
+  const Eigen::MatrixXi filled = fill_boundary_gaps(slit.V, slit.F, keep, on_rim);
+  EXPECT_EQ(filled.rows(), slit.F.rows() + 4);
+}
+
 // A disc, a tetrahedron (4 vertices, closed), an icosahedron (12) and a cut-open tetrahedron (4, open):
 // only closed parts of at most 8 vertices go, smallest first, and only while there are too many.
 TEST(MeshRepair, ExtraClosedBubblesAreDropped) {

@@ -19,9 +19,17 @@ Eigen::MatrixXi remove_nonmanifold_faces(const Eigen::MatrixXi& F);
 // the boundary), is closed by ear clipping (each ear the one with the best triangle), so that only
 // the edges the caller wants as boundary stay open. A loop with fewer than two anchors is filled
 // entirely. No edge is created twice.
+//
+// With `origin` (per vertex, the vertex it copies, itself for an original, -1 for none), a loop that
+// passes two copies of one vertex, with only gaps on one side between them, first comes apart there
+// into two loops, the copies merged into one vertex (the original, if it is one of them) unless
+// that would join them by a second edge. That is what a dual leaves where seeds have faces on
+// neither side of a row of them: each seed comes apart into a copy per side
+// (split_nonmanifold_vertices), and ear clipping alone would close the gap with flat triangles
+// between the copies. Merged copies stay in V, unreferenced.
 Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                    const std::function<bool(int a, int b)>& keep,
-                                   const std::function<bool(int v)>& anchor);
+                                   const std::function<bool(int v)>& anchor, const std::vector<int>& origin = {});
 
 // Removes closed components of at most `max_vertices` vertices, smallest first (ties: the later
 // faces first), while there are more than `components` components. A dual construction closes a

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <iterator>
+#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -91,12 +93,88 @@ Eigen::MatrixXi drop_extra_closed_components(const Eigen::MatrixXi& F, long long
   return kept;
 }
 
+namespace {
+
+// Splits boundary loops (`loops`, of original vertex ids) where they pass two copies of one vertex:
+// see fill_boundary_gaps. Renames the merged copies in F and in `renamed`.
+std::vector<std::vector<int>> join_copies_on_loops(Eigen::MatrixXi& F, std::vector<std::vector<int>> loops,
+                                                   const std::vector<int>& origin, std::vector<int>& renamed,
+                                                   const std::function<bool(int a, int b)>& keep) {
+  std::vector<std::vector<int>> faces_of{renamed.size()};
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) faces_of[size_t(F(f, k))].push_back(int(f));
+  auto neighbours = [&](int v) {
+    std::vector<int> around;
+    for (int f : faces_of[size_t(v)])
+      for (int k = 0; k < 3; ++k)
+        if (F(f, k) != v) around.push_back(F(f, k));
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    return around;
+  };
+  // Whether the loop's edges from position `from` up to position `to` (cyclic) are all gaps.
+  auto all_gaps = [&](const std::vector<int>& loop, size_t from, size_t to) {
+    for (size_t k = from; k != to; k = (k + 1) % loop.size())
+      if (keep(loop[k], loop[(k + 1) % loop.size()])) return false;
+    return true;
+  };
+  std::vector<std::vector<int>> done;
+  while (!loops.empty()) {
+    std::vector<int> loop = std::move(loops.back());
+    loops.pop_back();
+    const size_t n = loop.size();
+    bool split = false;
+    for (size_t i = 0; i < n && !split; ++i) {
+      const int p = renamed[size_t(loop[i])];
+      if (origin[size_t(p)] < 0) continue;
+      for (size_t j = i + 1; j < n && !split; ++j) {
+        const int q = renamed[size_t(loop[j])];
+        if (q == p || origin[size_t(q)] != origin[size_t(p)]) continue;
+        if (!all_gaps(loop, i, j) && !all_gaps(loop, j, i)) continue;
+        // Joined, p and q may share only the middle of a side that runs out and straight back.
+        std::vector<int> shared, allowed;
+        if (j == i + 2) allowed.push_back(renamed[size_t(loop[i + 1])]);
+        if (n - j + i == 2) allowed.push_back(renamed[size_t(loop[(j + 1) % n])]);
+        const std::vector<int> around_p = neighbours(p), around_q = neighbours(q);
+        std::set_intersection(around_p.begin(), around_p.end(), around_q.begin(), around_q.end(),
+                              std::back_inserter(shared));
+        std::sort(allowed.begin(), allowed.end());
+        if (!std::includes(allowed.begin(), allowed.end(), shared.begin(), shared.end())) continue;
+        const int kept = origin[size_t(q)] == q ? q : p, merged = kept == p ? q : p;
+        for (int f : faces_of[size_t(merged)])
+          for (int k = 0; k < 3; ++k)
+            if (F(f, k) == merged) F(f, k) = kept;
+        faces_of[size_t(kept)].insert(faces_of[size_t(kept)].end(), faces_of[size_t(merged)].begin(),
+                                      faces_of[size_t(merged)].end());
+        faces_of[size_t(merged)].clear();
+        for (int& r : renamed)
+          if (r == merged) r = kept;
+        // The two sides, each closed at the joined vertex; a side that runs out and back is closed.
+        std::vector<int> first(loop.begin() + long(i), loop.begin() + long(j)), second(loop.begin() + long(j), loop.end());
+        second.insert(second.end(), loop.begin(), loop.begin() + long(i));
+        for (std::vector<int>* side : {&first, &second})
+          if (side->size() >= 3) loops.push_back(std::move(*side));
+        split = true;
+      }
+    }
+    if (!split) done.push_back(std::move(loop));
+  }
+  return done;
+}
+
+}  // namespace
+
 Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                    const std::function<bool(int a, int b)>& keep,
-                                   const std::function<bool(int v)>& anchor) {
+                                   const std::function<bool(int v)>& anchor, const std::vector<int>& origin) {
+  Eigen::MatrixXi joined = F;
+  std::vector<int> renamed(size_t(V.rows()));
+  std::iota(renamed.begin(), renamed.end(), 0);
+  const std::vector<std::vector<int>> loops =
+      origin.empty() ? boundary_loops(F) : join_copies_on_loops(joined, boundary_loops(F), origin, renamed, keep);
   std::unordered_set<uint64_t> edges;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) edges.insert(undirected(F(f, k), F(f, (k + 1) % 3)));
+  for (Eigen::Index f = 0; f < joined.rows(); ++f)
+    for (int k = 0; k < 3; ++k) edges.insert(undirected(joined(f, k), joined(f, (k + 1) % 3)));
   std::vector<Eigen::Vector3i> added;
   auto quality = [&](int a, int b, int c) {
     return triangle_quality(V.row(a).transpose(), V.row(b).transpose(), V.row(c).transpose());
@@ -104,6 +182,7 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
   // Closes the open polygon path[0] → ... → path.back() (boundary half-edges of existing faces)
   // together with the chord back from its last vertex to its first.
   auto fill = [&](std::vector<int> ring) {
+    for (int& v : ring) v = renamed[size_t(v)];
     while (ring.size() >= 3) {
       int best = -1;
       double best_quality = -1;
@@ -121,7 +200,7 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
       ring.erase(ring.begin() + long(i));
     }
   };
-  for (const std::vector<int>& loop : boundary_loops(F)) {
+  for (const std::vector<int>& loop : loops) {
     const size_t n = loop.size();
     std::vector<size_t> anchors;
     for (size_t k = 0; k < n; ++k)
@@ -145,9 +224,9 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
       if (!all_kept && path.size() >= 3) fill(path);
     }
   }
-  Eigen::MatrixXi out(F.rows() + Eigen::Index(added.size()), 3);
-  out.topRows(F.rows()) = F;
-  for (size_t t = 0; t < added.size(); ++t) out.row(F.rows() + Eigen::Index(t)) = added[t].transpose();
+  Eigen::MatrixXi out(joined.rows() + Eigen::Index(added.size()), 3);
+  out.topRows(joined.rows()) = joined;
+  for (size_t t = 0; t < added.size(); ++t) out.row(joined.rows() + Eigen::Index(t)) = added[t].transpose();
   return out;
 }
 

@@ -532,11 +532,16 @@ Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface,
     if (features.boundary_edge[e]) boundary.insert(edge_key(a, b)), on_boundary[a] = on_boundary[b] = 1;
   }
   out.F = remove_nonmanifold_faces(F);
+  // The pieces of a seed's cell are copies of its vertex.
+  std::vector<int> origin(size_t(out.V.rows()), -1);
+  for (size_t v = 0; v < rdt.seed.size(); ++v)
+    if (rdt.seed[v] < count) origin[size_t(vertex_of_rdt[v])] = vertex_of_seed[size_t(rdt.seed[v])];
   // Sheets that the dual joins at single vertices come apart before the holes are closed.
   const std::vector<int> copied_from = split_nonmanifold_vertices(out.V, out.F);
   for (size_t v = vertex_facet.size(); v < copied_from.size(); ++v) {
     vertex_facet.push_back(vertex_facet[size_t(copied_from[v])]);
     on_boundary.push_back(on_boundary[size_t(copied_from[v])]);
+    origin.push_back(origin[size_t(copied_from[v])]);
   }
   // Free boundaries have no seeds of their own, and the dual leaves gaps along them: the longest
   // loops, as many as the input has, stand for its boundary, and the others are gaps. The vertices
@@ -561,7 +566,7 @@ Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface,
   }
   out.F = fill_boundary_gaps(
       out.V, out.F, [&](int a, int b) { return boundary.count(edge_key(a, b)) > 0; },
-      [&](int v) { return on_boundary[v] != 0; });
+      [&](int v) { return on_boundary[v] != 0; }, origin);
   const long long bubble = std::max(kBubbleVertices, std::llround(kBubbleFraction * double(out.V.rows())));
   out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, bubble);
   recover_edges(out.V, out.F, extracted.feature_edges);
