@@ -20,10 +20,10 @@ Eigen::MatrixXi remove_nonmanifold_faces(const Eigen::MatrixXi& F);
 // the edges the caller wants as boundary stay open. A loop with fewer than two anchors is filled
 // entirely. No edge is created twice.
 //
-// With `origin` (per vertex, the vertex it copies, itself for an original, -1 for none), a loop that
-// passes two copies of one vertex, with only gaps on one side between them, first comes apart there
-// into two loops, the copies merged into one vertex (the original, if it is one of them) unless
-// that would join them by a second edge. That is what a dual leaves where seeds have faces on
+// With `origin` (per vertex, the vertex it copies, itself for an original, -1 for none), a loop of
+// gaps only that passes two copies of one vertex where they meet (closer than a quarter of their
+// edges along the loop) first comes apart there into two loops, the copies merged into one vertex
+// (the original, if it is one of them) unless that would join them by a second edge. That is what a dual leaves where seeds have faces on
 // neither side of a row of them: each seed comes apart into a copy per side
 // (split_nonmanifold_vertices), and ear clipping alone would close the gap with flat triangles
 // between the copies. Merged copies stay in V, unreferenced.

@@ -95,9 +95,13 @@ Eigen::MatrixXi drop_extra_closed_components(const Eigen::MatrixXi& F, long long
 
 namespace {
 
+// Copies closer than this fraction of their edges along the loop are one point.
+constexpr double kCopiesMeet = 0.25;
+
 // Splits boundary loops (`loops`, of original vertex ids) where they pass two copies of one vertex:
 // see fill_boundary_gaps. Renames the merged copies in F and in `renamed`.
-std::vector<std::vector<int>> join_copies_on_loops(Eigen::MatrixXi& F, std::vector<std::vector<int>> loops,
+std::vector<std::vector<int>> join_copies_on_loops(const Eigen::MatrixXd& V, Eigen::MatrixXi& F,
+                                                   std::vector<std::vector<int>> loops,
                                                    const std::vector<int>& origin, std::vector<int>& renamed,
                                                    const std::function<bool(int a, int b)>& keep) {
   std::vector<std::vector<int>> faces_of{renamed.size()};
@@ -112,25 +116,25 @@ std::vector<std::vector<int>> join_copies_on_loops(Eigen::MatrixXi& F, std::vect
     around.erase(std::unique(around.begin(), around.end()), around.end());
     return around;
   };
-  // Whether the loop's edges from position `from` up to position `to` (cyclic) are all gaps.
-  auto all_gaps = [&](const std::vector<int>& loop, size_t from, size_t to) {
-    for (size_t k = from; k != to; k = (k + 1) % loop.size())
-      if (keep(loop[k], loop[(k + 1) % loop.size()])) return false;
-    return true;
-  };
   std::vector<std::vector<int>> done;
   while (!loops.empty()) {
     std::vector<int> loop = std::move(loops.back());
     loops.pop_back();
     const size_t n = loop.size();
-    bool split = false;
-    for (size_t i = 0; i < n && !split; ++i) {
+    // Where a loop keeps some of its edges, the copies are on the boundary, and a merge would pull
+    // it straight.
+    bool split = false, kept_edges = false;
+    for (size_t k = 0; k < n; ++k) kept_edges = kept_edges || keep(loop[k], loop[(k + 1) % n]);
+    for (size_t i = 0; i < n && !split && !kept_edges; ++i) {
       const int p = renamed[size_t(loop[i])];
       if (origin[size_t(p)] < 0) continue;
       for (size_t j = i + 1; j < n && !split; ++j) {
         const int q = renamed[size_t(loop[j])];
         if (q == p || origin[size_t(q)] != origin[size_t(p)]) continue;
-        if (!all_gaps(loop, i, j) && !all_gaps(loop, j, i)) continue;
+        // Pieces of one cell may lie apart (on either side of a fold): only copies that meet join.
+        const double reach = kCopiesMeet * std::min({(V.row(p) - V.row(renamed[size_t(loop[i + 1])])).norm(),
+                                                     (V.row(q) - V.row(renamed[size_t(loop[j - 1])])).norm()});
+        if ((V.row(p) - V.row(q)).norm() > reach) continue;
         // Joined, p and q may share only the middle of a side that runs out and straight back.
         std::vector<int> shared, allowed;
         if (j == i + 2) allowed.push_back(renamed[size_t(loop[i + 1])]);
@@ -171,7 +175,7 @@ Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::Matrix
   std::vector<int> renamed(size_t(V.rows()));
   std::iota(renamed.begin(), renamed.end(), 0);
   const std::vector<std::vector<int>> loops =
-      origin.empty() ? boundary_loops(F) : join_copies_on_loops(joined, boundary_loops(F), origin, renamed, keep);
+      origin.empty() ? boundary_loops(F) : join_copies_on_loops(V, joined, boundary_loops(F), origin, renamed, keep);
   std::unordered_set<uint64_t> edges;
   for (Eigen::Index f = 0; f < joined.rows(); ++f)
     for (int k = 0; k < 3; ++k) edges.insert(undirected(joined(f, k), joined(f, (k + 1) % 3)));
