@@ -23,10 +23,10 @@ Eigen::MatrixXi remove_nonmanifold_faces(const Eigen::MatrixXi& F);
 // With `origin` (per vertex, the vertex it copies, itself for an original, -1 for none), a loop of
 // gaps only that passes two copies of one vertex where they meet (closer than a quarter of their
 // edges along the loop) first comes apart there into two loops, the copies merged into one vertex
-// (the original, if it is one of them) unless that would join them by a second edge. That is what a dual leaves where seeds have faces on
-// neither side of a row of them: each seed comes apart into a copy per side
-// (split_nonmanifold_vertices), and ear clipping alone would close the gap with flat triangles
-// between the copies. Merged copies stay in V, unreferenced.
+// (the original, if it is one of them) unless that would join them by a second edge. That is what
+// a dual leaves where seeds have faces on neither side of a row of them: each seed comes apart
+// into a copy per side (split_nonmanifold_vertices), and ear clipping alone would close the gap
+// with flat triangles between the copies. Merged copies stay in V, unreferenced.
 Eigen::MatrixXi fill_boundary_gaps(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                    const std::function<bool(int a, int b)>& keep,
                                    const std::function<bool(int v)>& anchor, const std::vector<int>& origin = {});
