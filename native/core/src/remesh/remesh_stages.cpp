@@ -173,6 +173,15 @@ Eigen::Matrix<double, 1, D> lift(const Embedding& embedding, int f, const Eigen:
   return x;
 }
 
+// The point of the embedding over a projection onto the surface, placed exactly at the projected
+// position (the interpolation of the facet's corners may round it).
+template <int D>
+Eigen::Matrix<double, 1, D> lift(const Embedding& embedding, const ClosestPoint::Hit& hit) {
+  Eigen::Matrix<double, 1, D> x = lift<D>(embedding, hit.facet, hit.barycentric);
+  x.template head<3>() = hit.point.transpose();
+  return x;
+}
+
 // Moves the free seeds whose cells cross a crease (see kCrossingClearance) out to kClearedDistance
 // of the crease's spacing, in `seeds` and `rvd`; `rdt` is their dual. Returns whether any moved.
 template <int D>
@@ -193,8 +202,7 @@ bool move_seeds_off_creases(const RestrictedDelaunay& rdt, const Surface& surfac
         surface.projection(segment.foot + kClearedDistance * segment.length * away, seeds.facet[size_t(i)]);
     seeds.facet[size_t(i)] = hit.facet;
     seeds.points.row(i) = hit.point.transpose();
-    lifted.row(i) = lift<D>(embedding, hit.facet, hit.barycentric);
-    lifted.row(i).template head<3>() = hit.point.transpose();
+    lifted.row(i) = lift<D>(embedding, hit);
     moved = true;
   }
   if (moved) rvd.set_seeds(lifted);
@@ -405,8 +413,7 @@ void optimise_seeds(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, co
     tbb::parallel_for(fixed_count, count, [&](Eigen::Index i) {
       const ClosestPoint::Hit hit = surface.projection(P.row(i).template head<3>().transpose(), seeds.facet[size_t(i)]);
       seeds.facet[size_t(i)] = hit.facet;
-      P.row(i) = lift<D>(embedding, hit.facet, hit.barycentric);
-      P.row(i).template head<3>() = hit.point.transpose();
+      P.row(i) = lift<D>(embedding, hit);
     });
   };
   CvtOptions cvt;

@@ -1,5 +1,6 @@
 #include "tessa/nearest_neighbors.h"
 
+#include <algorithm>
 #include <nanoflann.hpp>
 
 namespace tessa {
@@ -14,6 +15,13 @@ struct RowsAdaptor {
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
+};
+
+// The k nearest within a radius: the search skips every point and branch beyond worstDist().
+struct BoundedNearest : nanoflann::KNNResultSet<double, uint32_t> {
+  BoundedNearest(uint32_t k, double squared_radius) : KNNResultSet(k), squared_radius(squared_radius) {}
+  double worstDist() const { return std::min(KNNResultSet::worstDist(), squared_radius); }
+  double squared_radius;
 };
 
 }  // namespace
@@ -50,9 +58,8 @@ template <int D>
 int PointIndex<D>::nearest(const double* query, int k, double squared_radius, uint32_t* indices,
                            double* squared_distances) const {
   if (k <= 0) return 0;
-  nanoflann::KNNResultSet<double, uint32_t> result{uint32_t(k)};
+  BoundedNearest result(uint32_t(k), squared_radius);
   result.init(indices, squared_distances);
-  squared_distances[k - 1] = squared_radius;  // the worst distance the search still looks at
   tree_->index.findNeighbors(result, query, nanoflann::SearchParams());
   return int(result.size());
 }
