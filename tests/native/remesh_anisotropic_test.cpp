@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -69,6 +70,26 @@ TEST(RemeshAnisotropic, ThinTorusIsCloserThanIsotropicAtTheSameCount) {
   expect_closed_manifold(a, 1);
   EXPECT_NEAR(double(a.vertices), double(i.vertices), 0.05 * double(i.vertices));
   EXPECT_LT(*a.hausdorff_pct_diag, 0.8 * *i.hausdorff_pct_diag);
+}
+
+// A thin open tube (radius 3% of its length): the lift stretches it around, where its normals turn,
+// by 1.7 times, and not along it. The seeds of its two rims are spaced along the surface; spaced by
+// the lift's edge length, as they were, each rim had 10 of them at 1,000 vertices, whose chords cut
+// 0.15% of the diagonal inside the circle; 13 now, 0.09%.
+TEST(RemeshAnisotropic, ThinTubeRimsAreAsFineAsTheSurface) {
+  const double r = 0.03;
+  const Mesh tube = test::grid(64, 400, true, false, [&](double u, double v) {
+    return Eigen::Vector3d(r * std::cos(2 * kPi * u), r * std::sin(2 * kPi * u), v);
+  });
+  const Mesh out = remesh(tube, 1000, 0.04).mesh;
+  const QualityReport q = test::quality_of(out, &tube);
+  EXPECT_EQ(q.components, 1);
+  EXPECT_EQ(q.boundary_loops, 2);
+  EXPECT_EQ(q.nonmanifold_edges, 0);
+  const std::vector<int> partner = edge_partners(triangle_edges(out.F, out.V.rows()));
+  const long long rim_edges = std::count(partner.begin(), partner.end(), -1);
+  EXPECT_GE(rim_edges, 2 * 12);
+  EXPECT_LT(*q.hausdorff_pct_diag, 0.12);
 }
 
 TEST(RemeshAnisotropic, FlatSquareKeepsBoundaryAndCornersWithoutNaN) {

@@ -25,8 +25,11 @@ namespace {
 
 // Triangles with a smaller angle count as flat.
 constexpr double kFlatAngle = 5.0;
-// Fewer faces than a tetrahedron's make no piece of surface.
-constexpr int kSmallestPiece = 4;
+// Pieces of fewer faces are cut off by the dual, not parts of the surface: a triangle or two beside
+// two close sheets, or a strip of cells between a boundary and a crease closer than the spacing
+// (Suzanne's eye sockets). A part of the input this small needs more vertices anyway, which the
+// topology check then asks for.
+constexpr int kSmallestPiece = 16;
 // The relaxation of square cells' quads: rounds of a pairing within 90° ± this many degrees (with no
 // regard for the field, which the final pairing weighs), each followed by smoothing iterations of
 // the vertices where the surface bends by less than kRelaxationBend degrees.
@@ -191,11 +194,7 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
     const Mesh& mesh = surface.mesh;
 
     // Normals fitted at about the output's resolution: finer detail cannot show in it anyway.
-    double area = 0;
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-      area += 0.5 * (b - a).cross(c - a).norm();
-    }
+    const double area = surface_area(mesh);
     CurvatureOptions curvature;
     curvature.feature_angle = options.feature_angle;
     curvature.radius = options.curvature_radius > 0 ? options.curvature_radius / surface.scale

@@ -40,6 +40,19 @@ uint64_t edge_key(int a, int b) {
   return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
 }
 
+}  // namespace
+
+double surface_area(const Mesh& mesh) {
+  double area = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+namespace {
+
 // Per facet, its area in the embedding.
 Eigen::VectorXd embedded_facet_areas(const Embedding& embedded) {
   const Eigen::MatrixXd& embedding = embedded.points;
@@ -370,7 +383,13 @@ Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const Rem
 
   // Boundaries and creases get their seeds first; they stay fixed while the others move.
   const FeatureCurves curves = surface_features(surface, options, sizing.edge_length);
-  sizing.features = feature_seeds(mesh.V, curves, sizing.density, sizing.edge_length, whole_creases);
+  // Those seeds are spaced along the surface, the others by the embedding's area. A lift stretches
+  // the surface, and spaced by the embedded edge length the curves' seeds came out sparser than the
+  // seeds beside them (the bunny's rims at 2,000 vertices: edges 1.25 times the median, cutting
+  // across its ragged holes). Scaled by the square root of the area ratio, to the surface's own mean
+  // edge length, they are about as dense.
+  const double along = embedding.points.cols() == 3 ? 1.0 : std::sqrt(surface_area(mesh) / area);
+  sizing.features = feature_seeds(mesh.V, curves, sizing.density, along * sizing.edge_length, whole_creases);
   const Eigen::Index fixed_count = sizing.features.points.rows();
   if (fixed_count >= target)
     throw InputError("the boundaries and creases alone need " + std::to_string(fixed_count) +
