@@ -186,6 +186,19 @@ TEST(RemeshAnisotropic, FandiskComesOutWithoutFolds) {
   EXPECT_LT(*test::quality_of(out, &fandisk).hausdorff_pct_diag, 0.4);
 }
 
+// A corner of the bunny's ragged base rim, lifted apart from the normals around it, had a cell with
+// no triangle in the dual at 2,000 vertices: the rim's edge skipped it, a chord 3.6% of the diagonal
+// long, 1.2% off the input where the rest is within 0.76%. Such a seed goes back on that edge.
+TEST(RemeshAnisotropic, BunnyRimKeepsItsCornersInTheLift) {
+  TESSA_SHARED_MESH_OR_SKIP(path, "stanford-bunny.obj");
+  const Mesh bunny = read_mesh(path);
+  const RemeshResult result = remesh(bunny, 2000, 0.04);
+  const QualityReport q = test::quality_of(result.mesh, &bunny);
+  EXPECT_TRUE(result.topology_kept);
+  EXPECT_EQ(q.boundary_loops, 5);
+  EXPECT_LT(*q.hausdorff_pct_diag, 0.9);
+}
+
 TEST(RemeshAnisotropic, SharedMeshesKeepTheirTopology) {
   for (const std::string name : {"3holes.off", "camelhead.off", "fandisk.off", "bunny.off", "spot.obj"}) {
     const std::string path = test::shared_mesh_path(name);

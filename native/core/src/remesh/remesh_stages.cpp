@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 
 #include "tessa/ccdm.h"
 #include "tessa/cvt.h"
@@ -493,6 +494,51 @@ std::function<Eigen::Vector3d(int, const Eigen::Vector3d&)> vertex_projection(co
   };
 }
 
+namespace {
+
+// A feature seed whose cell has no triangle in the dual (a corner of a ragged rim whose lift sits
+// apart from the normals around it) leaves its neighbours along the curve joined by a chord. The
+// seed goes back on that edge, splitting the faces on it (one such edge per face), where it lies
+// beside the chord: over its middle half, and nearer to it than half its length. (Elsewhere the
+// chord is no gap of one seed: Suzanne's tangled creases keep seeds far apart along a curve.)
+void reinsert_lost_feature_seeds(const Eigen::MatrixXd& V, Eigen::MatrixXi& F,
+                                const std::vector<std::pair<int, int>>& feature_edges) {
+  const Eigen::Index vertices = V.rows();
+  auto beside = [&](int v, int a, int b) {
+    const Eigen::Vector3d ab = (V.row(b) - V.row(a)).transpose(), av = (V.row(v) - V.row(a)).transpose();
+    const double t = av.dot(ab) / ab.squaredNorm();
+    return t > 0.25 && t < 0.75 && (av - t * ab).norm() < 0.5 * ab.norm();
+  };
+  std::vector<char> used(size_t(vertices), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[size_t(F(f, k))] = 1;
+  std::unordered_map<int, std::vector<int>> curve_neighbours;
+  for (const auto& [a, b] : feature_edges)
+    if (!used[size_t(a)] || !used[size_t(b)]) curve_neighbours[a].push_back(b), curve_neighbours[b].push_back(a);
+  std::unordered_map<uint64_t, int> split_at;  // edge to split, the seed that goes on it
+  for (const auto& [v, neighbours] : curve_neighbours)
+    if (!used[size_t(v)] && neighbours.size() == 2 && used[size_t(neighbours[0])] && used[size_t(neighbours[1])] &&
+        beside(v, neighbours[0], neighbours[1]))
+      split_at.emplace(edge_key(neighbours[0], neighbours[1]), v);
+  if (split_at.empty()) return;
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    int k = 0;
+    while (k < 3 && !split_at.count(edge_key(F(f, k), F(f, (k + 1) % 3)))) ++k;
+    if (k == 3) {
+      faces.emplace_back(F.row(f));
+      continue;
+    }
+    const int a = F(f, k), b = F(f, (k + 1) % 3), c = F(f, (k + 2) % 3), v = split_at.at(edge_key(a, b));
+    faces.emplace_back(a, v, c);
+    faces.emplace_back(v, b, c);
+  }
+  F.resize(Eigen::Index(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) F.row(Eigen::Index(f)) = faces[f];
+}
+
+}  // namespace
+
 template <int D>
 Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface, const Embedding& embedding,
                        const Sizing& sizing, Seeds& seeds, const RemeshOptions& options, Progress& progress) {
@@ -595,6 +641,7 @@ Extracted extract_mesh(RestrictedVoronoiDiagram<D>& rvd, const Surface& surface,
       [&](int v) { return on_boundary[v] != 0; }, origin);
   const long long bubble = std::max(kBubbleVertices, std::llround(kBubbleFraction * double(out.V.rows())));
   out.F = drop_extra_closed_components(remove_nonmanifold_faces(out.F), surface.topology.components, bubble);
+  reinsert_lost_feature_seeds(out.V, out.F, extracted.feature_edges);
   recover_edges(out.V, out.F, extracted.feature_edges);
   require_faces(out.F, count);
   return extracted;
