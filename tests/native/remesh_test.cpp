@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <tuple>
@@ -130,6 +131,26 @@ TEST(Remesh, SquareKeepsItsBoundaryAndCorners) {
       const double x = result.mesh.V(v, 0), y = result.mesh.V(v, 1);
       EXPECT_LT(std::min({x, 1 - x, y, 1 - y}), 1e-12);
     }
+}
+
+// A plate with a groove narrower than the spacing: its two creases end on each rim 0.6 of the
+// spacing apart, too close for both corners to keep their seeds. The one that gave way cut the rim
+// in two there, and the rim's edge skipped the seeds of the short piece between the corners: 1.38
+// times the median rim edge at 400 vertices. The rim is seeded through it instead.
+TEST(Remesh, GrooveEndsKeepTheRimEven) {
+  const double width = 0.015;
+  const Mesh plate = test::grid(200, 100, false, false, [&](double u, double v) {
+    return Eigen::Vector3d(u, v, 1.5 * width * std::clamp((u - 0.5) / width, 0.0, 1.0));
+  });
+  const Mesh out = remesh(plate, 400).mesh;
+  const QualityReport q = test::quality_of(out);
+  EXPECT_EQ(q.boundary_loops, 1);
+  EXPECT_EQ(q.nonmanifold_edges, 0);
+  std::vector<double> rim;
+  for (const auto& loop : boundary_loops(out.F))
+    for (size_t k = 0; k < loop.size(); ++k) rim.push_back((out.V.row(loop[k]) - out.V.row(loop[(k + 1) % loop.size()])).norm());
+  std::sort(rim.begin(), rim.end());
+  EXPECT_LT(rim.back(), 1.15 * rim[rim.size() / 2]);
 }
 
 // A box: its creases must come out crisp, every triangle flat on one of the box's faces.

@@ -45,7 +45,8 @@ struct FeatureSeeds {
 // Seeds along every chain, spaced by `edge_length` · density^(-1/4) (density per vertex; empty:
 // uniform), the corners among them once each. Of seeds on one sheet closer than 0.7 of their
 // spacing, one stays: a corner of a boundary, else a boundary seed, else another corner (on the
-// sheet of its chains), else a crease seed. The edges join consecutive seeds of a chain, across
+// sheet of its chains), else a crease seed. Two boundary chains that meet at a corner giving way
+// are seeded as one chain through it. The edges join consecutive seeds of a chain, across
 // dropped ones too, except on a crease shorter than five edges whose network (the creases joined
 // at their corners) is shorter than fifty, unless `whole_creases`: there a dropped seed leaves a
 // gap, since an edge across it, twice as long as its neighbours, would pin thin triangles (and

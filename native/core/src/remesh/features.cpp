@@ -334,8 +334,95 @@ struct Curve {
 
 }  // namespace
 
-FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& curves, const Eigen::VectorXd& density,
+namespace {
+
+// The sheet of each corner: that of the open chains ending there, -1 where they differ.
+std::map<int, int> corner_sheets(const FeatureCurves& curves) {
+  std::map<int, int> sheet;
+  for (size_t c = 0; c < curves.chains.size(); ++c) {
+    if (curves.closed[c]) continue;
+    const int chain_sheet = c < curves.sheet.size() ? curves.sheet[c] : -1;
+    for (const int v : {curves.chains[c].front(), curves.chains[c].back()}) {
+      const auto [it, first] = sheet.emplace(v, chain_sheet);
+      if (!first && it->second != chain_sheet) it->second = -1;
+    }
+  }
+  return sheet;
+}
+
+// Corners of boundaries closer than kMinSeedSpacing of their spacing (a ragged rim turning twice
+// within an edge) cannot both keep their seeds, and feature_seeds drops the later one. Cut there,
+// the rim lost the seeds of the shorter chain's end with it, and the output's boundary edge skipped
+// them: a chord across the turn. Where such a corner joins two boundary chains, they become one
+// chain through it, seeded along the whole of it. The corners that give way are those feature_seeds
+// would drop: boundary corners go first, in order, each against those kept before it.
+FeatureCurves boundaries_joined_at_crowded_corners(const Eigen::MatrixXd& V, const FeatureCurves& curves,
+                                                   const Eigen::VectorXd& density, double edge_length) {
+  std::map<int, std::vector<size_t>> boundary_ends;  // per corner, the boundary chains ending there
+  for (size_t c = 0; c < curves.chains.size(); ++c)
+    if (curves.boundary[c] && !curves.closed[c])
+      for (const int v : {curves.chains[c].front(), curves.chains[c].back()}) boundary_ends[v].push_back(c);
+  const std::map<int, int> sheet = corner_sheets(curves);
+  std::vector<int> kept, crowded;
+  for (const int v : curves.corners) {
+    if (!boundary_ends.count(v)) continue;
+    const double limit = kMinSeedSpacing * edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
+    const int on = sheet.at(v);
+    const bool near = std::any_of(kept.begin(), kept.end(), [&](int u) {
+      const int other = sheet.at(u);
+      return (V.row(v) - V.row(u)).norm() < limit && (on < 0 || other < 0 || on == other);
+    });
+    (near ? crowded : kept).push_back(v);
+  }
+  FeatureCurves out = curves;
+  std::vector<char> alive(curves.chains.size(), 1);
+  bool joined = false;
+  for (const int v : crowded) {
+    std::vector<size_t>& ends = boundary_ends[v];
+    if (ends.size() != 2) continue;
+    const size_t a = ends[0], b = ends[1];
+    std::vector<int>& chain = out.chains[a];
+    if (a == b) {  // a loop whose only corner gives way
+      chain.pop_back();
+      out.closed[a] = 1;
+    } else {
+      std::vector<int> next = out.chains[b];
+      if (chain.back() != v) std::reverse(chain.begin(), chain.end());
+      if (next.front() != v) std::reverse(next.begin(), next.end());
+      chain.insert(chain.end(), next.begin() + 1, next.end());
+      alive[b] = 0;
+      if (chain.front() == chain.back()) {
+        chain.pop_back();
+        out.closed[a] = 1;
+      }
+      for (size_t& c : boundary_ends[next.back()]) c = c == b ? a : c;
+    }
+    ends.clear();
+    joined = true;
+  }
+  if (!joined) return curves;
+  FeatureCurves compact;
+  for (size_t c = 0; c < out.chains.size(); ++c) {
+    if (!alive[c]) continue;
+    compact.chains.push_back(std::move(out.chains[c]));
+    compact.closed.push_back(out.closed[c]);
+    compact.boundary.push_back(out.boundary[c]);
+    if (c < out.sheet.size()) compact.sheet.push_back(out.sheet[c]);
+  }
+  // A corner joined through stays one where other chains still end.
+  std::unordered_set<int> ends;
+  for (size_t c = 0; c < compact.chains.size(); ++c)
+    if (!compact.closed[c]) ends.insert(compact.chains[c].front()), ends.insert(compact.chains[c].back());
+  for (const int v : curves.corners)
+    if (ends.count(v) || !boundary_ends.count(v) || !boundary_ends.at(v).empty()) compact.corners.push_back(v);
+  return compact;
+}
+
+}  // namespace
+
+FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detected, const Eigen::VectorXd& density,
                            double edge_length, bool whole_creases) {
+  const FeatureCurves curves = boundaries_joined_at_crowded_corners(V, detected, density, edge_length);
   std::vector<Eigen::Vector3d> points;
   std::vector<double> spacing;                // target spacing at each seed
   std::vector<std::vector<int>> chain_seeds;  // per chain, its seeds in order
