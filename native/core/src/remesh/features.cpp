@@ -332,10 +332,6 @@ struct Curve {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // The sheet of each corner: that of the open chains ending there, -1 where they differ.
 std::map<int, int> corner_sheets(const FeatureCurves& curves) {
   std::map<int, int> sheet;
@@ -350,8 +346,8 @@ std::map<int, int> corner_sheets(const FeatureCurves& curves) {
   return sheet;
 }
 
-// Corners of boundaries closer than kMinSeedSpacing of their spacing (a ragged rim turning twice
-// within an edge) cannot both keep their seeds, and feature_seeds drops the later one. Cut there,
+// Corners of boundaries closer than kMinSeedSpacing of their spacing (a scan's creases ending on its
+// rim side by side) cannot both keep their seeds, and feature_seeds drops the later one. Cut there,
 // the rim lost the seeds of the shorter chain's end with it, and the output's boundary edge skipped
 // them: a chord across the turn. Where such a corner joins two boundary chains, they become one
 // chain through it, seeded along the whole of it. The corners that give way are those feature_seeds
@@ -503,15 +499,11 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detect
   spacing.resize(points.size(), edge_length);
   sheet.resize(points.size(), -1);
   // A corner is on the sheet of its chains (on any, where they differ).
-  std::vector<int> corner_sheet(points.size(), -2);
-  for (size_t c = 0; c < chain_seeds.size(); ++c) {
-    if (curves.closed[c] || c >= curves.sheet.size()) continue;
-    for (const int id : {chain_seeds[c].front(), chain_seeds[c].back()}) {
-      int& on = corner_sheet[size_t(id)];
-      on = on == -2 || on == curves.sheet[c] ? curves.sheet[c] : -1;
-    }
+  const std::map<int, int> sheet_of_corner = corner_sheets(curves);
+  for (const auto& [v, seed] : seed_of_corner) {
+    const auto it = sheet_of_corner.find(v);
+    sheet[size_t(seed)] = it == sheet_of_corner.end() ? -1 : it->second;
   }
-  for (const auto& [v, seed] : seed_of_corner) sheet[size_t(seed)] = std::max(corner_sheet[size_t(seed)], -1);
   auto same_sheet = [&](size_t a, size_t b) { return sheet[a] < 0 || sheet[b] < 0 || sheet[a] == sheet[b]; };
   for (const auto& [v, seed] : seed_of_corner)
     spacing[seed] = edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
