@@ -332,6 +332,17 @@ struct Curve {
   }
 };
 
+// The density at vertex v (empty: uniform), clamped away from zero.
+double density_at(const Eigen::VectorXd& density, int v) { return density.size() ? std::max(density[v], 1e-12) : 1.0; }
+
+// The spacing of seeds at vertex v: edge_length · ρ^(-1/4).
+double spacing_at(const Eigen::VectorXd& density, int v, double edge_length) {
+  return edge_length / std::pow(density_at(density, v), 0.25);
+}
+
+// Seeds on sheets `a` and `b` (-1: any sheet) can crowd each other.
+bool same_sheet(int a, int b) { return a < 0 || b < 0 || a == b; }
+
 // The sheet of each corner: that of the open chains ending there, -1 where they differ.
 std::map<int, int> corner_sheets(const FeatureCurves& curves) {
   std::map<int, int> sheet;
@@ -362,11 +373,9 @@ FeatureCurves boundaries_joined_at_crowded_corners(const Eigen::MatrixXd& V, con
   std::vector<int> kept, crowded;
   for (const int v : curves.corners) {
     if (!boundary_ends.count(v)) continue;
-    const double limit = kMinSeedSpacing * edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
-    const int on = sheet.at(v);
+    const double limit = kMinSeedSpacing * spacing_at(density, v, edge_length);
     const bool near = std::any_of(kept.begin(), kept.end(), [&](int u) {
-      const int other = sheet.at(u);
-      return (V.row(v) - V.row(u)).norm() < limit && (on < 0 || other < 0 || on == other);
+      return (V.row(v) - V.row(u)).norm() < limit && same_sheet(sheet.at(v), sheet.at(u));
     });
     (near ? crowded : kept).push_back(v);
   }
@@ -444,7 +453,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detect
     for (size_t k = 0; k <= chain.size() - (closed ? 0 : 1); ++k) {
       const int v = chain[k % chain.size()];
       curve.points.push_back(V.row(v));
-      const double rho = density.size() ? std::max(density[v], 1e-12) : 1.0;
+      const double rho = density_at(density, v);
       size_density.push_back(std::pow(rho, 0.25));
       curve.density.push_back(std::pow(rho, 0.75));  // 1D CVT spacing ∝ ρ1D^(-1/3) = ρ^(-1/4)
       curve.arc.push_back(k == 0 ? 0.0 : curve.arc.back() + (curve.points[k] - curve.points[k - 1]).norm());
@@ -504,9 +513,9 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detect
     const auto it = sheet_of_corner.find(v);
     sheet[size_t(seed)] = it == sheet_of_corner.end() ? -1 : it->second;
   }
-  auto same_sheet = [&](size_t a, size_t b) { return sheet[a] < 0 || sheet[b] < 0 || sheet[a] == sheet[b]; };
+  auto same_sheet_seeds = [&](size_t a, size_t b) { return same_sheet(sheet[a], sheet[b]); };
   for (const auto& [v, seed] : seed_of_corner)
-    spacing[seed] = edge_length / std::pow(density.size() ? std::max(density[v], 1e-12) : 1.0, 0.25);
+    spacing[seed] = spacing_at(density, v, edge_length);
 
   // Creases joined at their corners make networks: a CAD part's edges run for hundreds of edge
   // lengths, a scan's folds or an animal's nostrils for a few dozen at most.
@@ -574,7 +583,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detect
       const int found = index.nearest(all.row(Eigen::Index(k)).data(), 32, near.data(), near_d2.data());
       bool crowded = false;
       for (int q = 0; q < found && !crowded; ++q)
-        crowded = int(near[q]) != k && accepted[near[q]] && near_d2[q] < limit * limit && same_sheet(size_t(k), near[q]);
+        crowded = int(near[q]) != k && accepted[near[q]] && near_d2[q] < limit * limit && same_sheet_seeds(size_t(k), near[q]);
       accepted[k] = !crowded;
     }
     // A seed off the boundary next to another curve's edge (a noisy crease running into a
@@ -587,7 +596,7 @@ FeatureSeeds feature_seeds(const Eigen::MatrixXd& V, const FeatureCurves& detect
     for (size_t k = 0; k < points.size(); ++k) {
       if (!accepted[k] || on_boundary[k]) continue;
       for (const auto& [a, b] : segments) {
-        if (a == int(k) || b == int(k) || !same_sheet(k, size_t(a))) continue;
+        if (a == int(k) || b == int(k) || !same_sheet_seeds(k, size_t(a))) continue;
         const Eigen::Vector3d pa = points[a], pb = points[b], p = points[k];
         const double span2 = (pb - pa).squaredNorm();
         if (span2 == 0) continue;
