@@ -52,6 +52,8 @@ void add_remesh_command(CLI::App& app, Context& context) {
       ->default_val(30.0)->check(CLI::Range(0.0, 90.0))->needs(quads);
   command->add_option("--seed", args->options.seed, "Random seed of the initial sampling")->default_val(1);
   command->add_flag("!--free-boundary", args->options.preserve_boundary, "Do not keep the boundary loops exactly");
+  command->add_flag("!--no-fit", args->options.fit,
+                    "Keep the vertices on the input surface, instead of fitting the mesh to it on both sides");
   command->add_option("--threads", context.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
   command->callback([&context, args] {
     if (args->options.vertices == 0 && args->options.edge_length == 0)

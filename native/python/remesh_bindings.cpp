@@ -12,7 +12,7 @@ namespace {
 
 RemeshOptions remesh_options(long long vertices, double edge_length, int lloyd, int lbfgs, double adaptivity,
                              double feature_angle, py::handle sharp_edges, bool preserve_boundary, bool project,
-                             unsigned seed, int threads) {
+                             bool fit, unsigned seed, int threads) {
   RemeshOptions options;
   options.vertices = vertices;
   options.edge_length = edge_length;
@@ -23,6 +23,7 @@ RemeshOptions remesh_options(long long vertices, double edge_length, int lloyd, 
   if (!sharp_edges.is_none()) options.sharp_edges = to_index_matrix(sharp_edges, "sharp_edges", 2);
   options.preserve_boundary = preserve_boundary;
   options.project = project;
+  options.fit = fit;
   options.seed = seed;
   options.threads = threads;
   return options;
@@ -69,12 +70,12 @@ py::tuple remesh_with_report(const Mesh& input, const std::function<RemeshResult
 
 py::tuple remesh_isotropic_binding(py::handle V, py::handle F, long long vertices, double edge_length, int lloyd, int lbfgs,
                                    double adaptivity, double feature_angle, py::handle sharp_edges, bool preserve_boundary,
-                                   bool project, int smoothing, unsigned seed, int threads, py::handle weights,
+                                   bool project, bool fit, int smoothing, unsigned seed, int threads, py::handle weights,
                                    py::object progress, bool report) {
   const Mesh input = to_mesh(V, F, weights);
   IsotropicOptions options;
   static_cast<RemeshOptions&>(options) = remesh_options(vertices, edge_length, lloyd, lbfgs, adaptivity, feature_angle,
-                                                        sharp_edges, preserve_boundary, project, seed, threads);
+                                                        sharp_edges, preserve_boundary, project, fit, seed, threads);
   options.smoothing = smoothing;
   return remesh_with_report(
       input, [&](Progress& p) { return remesh_isotropic(input, options, p); }, threads, std::move(progress), report);
@@ -84,12 +85,13 @@ py::tuple remesh_anisotropic_binding(py::handle V, py::handle F, long long verti
                                      double curvature_radius, int lp, py::handle field, bool quads, double quad_angle,
                                      int lloyd, int lbfgs,
                                      double adaptivity, double feature_angle,
-                                     py::handle sharp_edges, bool preserve_boundary, bool project, unsigned seed, int threads,
+                                     py::handle sharp_edges, bool preserve_boundary, bool project, bool fit, unsigned seed,
+                                     int threads,
                                      py::handle weights, py::object progress, bool report) {
   const Mesh input = to_mesh(V, F, weights);
   AnisotropicOptions options;
   static_cast<RemeshOptions&>(options) = remesh_options(vertices, edge_length, lloyd, lbfgs, adaptivity, feature_angle,
-                                                        sharp_edges, preserve_boundary, project, seed, threads);
+                                                        sharp_edges, preserve_boundary, project, fit, seed, threads);
   options.anisotropy = anisotropy;
   options.curvature_radius = curvature_radius;
   options.lp = lp;
@@ -132,7 +134,8 @@ void bind_remesh(py::module_& m) {
   m.def("remesh_isotropic", &remesh_isotropic_binding, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("vertices") = 0,
         py::arg("edge_length") = 0.0, py::arg("lloyd") = 5, py::arg("lbfgs") = 30, py::arg("adaptivity") = 0.0,
         py::arg("feature_angle") = 45.0, py::arg("sharp_edges") = py::none(), py::arg("preserve_boundary") = true,
-        py::arg("project") = true, py::arg("smoothing") = 10, py::arg("seed") = 1, py::arg("threads") = 0,
+        py::arg("project") = true, py::arg("fit") = true, py::arg("smoothing") = 10, py::arg("seed") = 1,
+        py::arg("threads") = 0,
         py::arg("weights") = py::none(), py::arg("progress") = py::none(), py::arg("report") = true,
         R"doc(
 Remesh the triangle surface (V, F) into near-equilateral triangles by restricted centroidal Voronoi
@@ -144,6 +147,9 @@ adaptivity: 0 uniform; up to 1, smaller triangles where the surface bends.
 feature_angle: edges whose faces bend more (degrees) are creases and are kept; 180 turns it off.
 sharp_edges: k×2 vertex pairs kept as creases too (e.g. the edges marked sharp in Blender).
 preserve_boundary: keep the boundary loops exactly. project: put vertices on the input surface.
+fit: then move them off it to fit the surface (least squares weighted to the largest distances):
+the mesh lies on both sides of the surface instead of inside its convex parts, and is nearer to it
+(False: vertices stay on the input surface).
 smoothing: iterations of constrained centroidal Delaunay smoothing after extraction.
 weights: per-vertex density (edge length scales with weight^-1/4). seed: random seed. threads: 0 all.
 report: the quality report of the result against the input (keys of quality_report) plus
@@ -154,7 +160,8 @@ was doubled because fewer vertices broke the input's topology) and "topology_kep
         py::arg("vertices") = 0, py::arg("edge_length") = 0.0, py::arg("anisotropy") = 0.04,
         py::arg("curvature_radius") = 0.0, py::arg("lp") = 0, py::arg("field") = py::none(), py::arg("quads") = false, py::arg("quad_angle") = 30.0, py::arg("lloyd") = 5, py::arg("lbfgs") = 30, py::arg("adaptivity") = 0.0,
         py::arg("feature_angle") = 45.0, py::arg("sharp_edges") = py::none(), py::arg("preserve_boundary") = true,
-        py::arg("project") = true, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("weights") = py::none(),
+        py::arg("project") = true, py::arg("fit") = true, py::arg("seed") = 1, py::arg("threads") = 0,
+        py::arg("weights") = py::none(),
         py::arg("progress") = py::none(), py::arg("report") = true,
         R"doc(
 Remesh the triangle surface (V, F) anisotropically: the restricted CVT of remesh_isotropic run on the

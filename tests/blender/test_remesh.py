@@ -250,7 +250,8 @@ def test_vertex_groups_and_point_colors_of_linear_functions_transfer_exactly():
     colors = np.concatenate([0.5 + 0.5 * V, np.ones((len(V), 1))], axis=1)
     meshio.write_attribute(sphere.data, "Tint", colors, "POINT", "FLOAT_COLOR")
     meshio.write_attribute(sphere.data, "Height", V[:, 2] * 2.0, "POINT", "FLOAT")
-    result = remeshed("Icosphere", vertices=900)
+    # On the input surface (fit off), the values of linear functions are those at the new vertices.
+    result = remeshed("Icosphere", vertices=900, fit=False)
     assert [(g.name, g.lock_weight) for g in result.vertex_groups] == [("Ramp", False), ("Slope", True)]
     assert result.vertex_groups.active_index == 0
     W = meshio.vertex_positions(result.data)
@@ -346,7 +347,7 @@ def test_smooth_shading_and_sharp_edges():
     assert meshio.polygon_values(result.data, "use_smooth").all()
     assert result.tessa_remesh.feature_vertices > 0
     V, _ = triangles_of(result)
-    on_rims = np.abs(np.abs(V[:, 2]) - 1.0) < 1e-6
+    on_rims = np.abs(np.abs(V[:, 2]) - 1.0) < 1e-3  # the fit moves them across the rim, by 1e-4 here
     on_circle = np.abs(np.linalg.norm(V[:, :2], axis=1) - 1.0) < 1e-2
     assert np.count_nonzero(on_rims & on_circle) >= 2 * 40  # both rims kept as vertex lines
 

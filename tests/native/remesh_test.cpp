@@ -12,6 +12,7 @@
 #include "tessa/features.h"
 #include "tessa/io.h"
 #include "tessa/quality.h"
+#include "tessa/closest_point.h"
 #include "tessa/topology.h"
 #include "test_support.h"
 
@@ -56,8 +57,30 @@ TEST(Remesh, SphereKeepsTopologyAndShape) {
   EXPECT_GE(q.q_mean, 0.92);
   EXPECT_GE(q.min_angle_deg, 25.0);
   EXPECT_EQ(q.pct_angles_below_30, 0.0);
-  // The vertices lie on the input, which is within its chordal error of the unit sphere.
+  // The vertices lie near the input, which is within its chordal error of the unit sphere.
   for (Eigen::Index v = 0; v < result.mesh.V.rows(); ++v) EXPECT_NEAR(result.mesh.V.row(v).norm(), 1.0, 2e-3);
+}
+
+// The fit to the surface moves the vertices of the same triangles off the input, which brings the
+// mesh nearer to it; without it they are on the input.
+TEST(Remesh, FitComesNearerThanVerticesOnTheSurface) {
+  const Mesh sphere = test::icosphere(4);
+  IsotropicOptions options;
+  options.vertices = 1000;
+  Progress progress;
+  const RemeshResult fitted = remesh_isotropic(sphere, options, progress);
+  options.fit = false;
+  const RemeshResult on_surface = remesh_isotropic(sphere, options, progress);
+  ASSERT_EQ(fitted.mesh.F, on_surface.mesh.F);
+  const ClosestPoint input(sphere.V, sphere.F);
+  double off = 0;
+  for (Eigen::Index v = 0; v < on_surface.mesh.V.rows(); ++v)
+    off = std::max(off, std::sqrt(input.squared_distance(on_surface.mesh.V.row(v).transpose())));
+  EXPECT_LT(off, 1e-9);
+  const QualityReport q_fitted = test::quality_of(fitted.mesh, &sphere), q_on = test::quality_of(on_surface.mesh, &sphere);
+  EXPECT_LT(*q_fitted.hausdorff_pct_diag, 0.75 * *q_on.hausdorff_pct_diag);
+  EXPECT_EQ(q_fitted.pct_angles_below_30, 0.0);
+  EXPECT_GE(q_fitted.q_mean, q_on.q_mean - 0.002);
 }
 
 TEST(Remesh, TorusKeepsGenusOne) {

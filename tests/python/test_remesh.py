@@ -70,6 +70,17 @@ def test_attributes_follow_the_surface():
     assert np.abs(new_uv - V2[F2.reshape(-1), :2]).max() < 1e-9
 
 
+def test_fit_moves_the_vertices_off_the_surface_and_nearer_to_it():
+    V, F = torus(80, 30)
+    V_fit, F_fit, fitted = tessa.remesh_isotropic(V, F, vertices=800)
+    V_on, F_on, on_surface = tessa.remesh_isotropic(V, F, vertices=800, fit=False)
+    assert np.array_equal(F_fit, F_on) and not np.array_equal(V_fit, V_on)
+    assert fitted["hausdorff_pct_diag"] < 0.8 * on_surface["hausdorff_pct_diag"]
+    assert "fitting" in fitted["seconds"] and "fitting" not in on_surface["seconds"]
+    _, _, lifted = tessa.remesh_anisotropic(V, F, vertices=800, fit=False)
+    assert "fitting" not in lifted["seconds"]
+
+
 def test_progress_and_cancel():
     V, F = torus(60, 20)
     seen = []
@@ -113,3 +124,7 @@ def test_cli_remesh_writes_the_mesh_and_prints_its_report(tmp_path):
     assert report["vertices"] == len(V2) and report["faces"] == len(F2) and report["genus"] == 1
     missing = subprocess.run([str(TESSA), "remesh", str(source), str(target)], capture_output=True, text=True, timeout=60)
     assert missing.returncode != 0 and "--vertices" in missing.stderr
+    on_surface = subprocess.run([str(TESSA), "-q", "remesh", str(source), str(target), "--vertices", "600", "--no-fit"],
+                                capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+    assert on_surface.returncode == 0, on_surface.stderr
+    assert json.loads(on_surface.stdout)["hausdorff_pct_diag"] > report["hausdorff_pct_diag"]

@@ -190,6 +190,10 @@ class RemeshOperator(jobs.JobOperator):
         name="Preserve Boundary", default=True, description="Keep the boundary loops exactly")
     use_sharp_edges: bpy.props.BoolProperty(
         name="Sharp Edges", default=True, description="Keep the edges marked sharp as creases too")
+    fit: bpy.props.BoolProperty(
+        name="Fit Surface", default=True,
+        description="Move the vertices slightly off the surface so that the result lies on both sides of "
+                    "it, not inside its convex parts: nearer to the original. Off: vertices on the surface")
 
     def topology_advice(self):
         return "ask for more vertices"
@@ -208,6 +212,7 @@ class RemeshOperator(jobs.JobOperator):
         column.prop(self, "feature_angle")
         column.prop(self, "use_sharp_edges")
         column.prop(self, "preserve_boundary")
+        column.prop(self, "fit")
         column = layout.column()
         column.prop(self, "lloyd")
         column.prop(self, "lbfgs")
@@ -270,7 +275,7 @@ class RemeshOperator(jobs.JobOperator):
         options = dict(vertices=0 if self.edge_length > 0 else self.vertices, edge_length=self.edge_length,
                        lloyd=self.lloyd, lbfgs=self.lbfgs, adaptivity=self.adaptivity,
                        feature_angle=self.feature_angle, seed=self.seed,
-                       preserve_boundary=self.preserve_boundary, weights=density,
+                       preserve_boundary=self.preserve_boundary, fit=self.fit, weights=density,
                        sharp_edges=sharp if len(sharp) else None, **engine_options)
         return RemeshInputs(
             engine=self.engine, object_name=obj.name, new_object=self.new_object, V=V, F=F, options=options,

@@ -32,6 +32,10 @@ struct RemeshOptions {
   Eigen::MatrixX2i sharp_edges;  // further crease edges (vertex pairs), e.g. edges marked sharp
   bool preserve_boundary = true;
   bool project = true;         // put the output vertices on the input surface
+  // Then fit the input in least squares (surface_fitting.h): the vertices leave the surface by up to
+  // about half the chordal error, so that the mesh lies on both sides of it, not inside its convex
+  // parts; false keeps them on it.
+  bool fit = true;
   unsigned seed = 1;           // random seed of the initial sampling
   int threads = 0;             // 0: all cores
 };

@@ -19,6 +19,7 @@
 #include "tessa/parallel.h"
 #include "tessa/remesh.h"
 #include "tessa/small_angle_repair.h"
+#include "tessa/surface_fitting.h"
 
 namespace tessa {
 namespace {
@@ -271,6 +272,12 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
         smooth_polygons(extracted.mesh.V, guide, fixed, project, kRelaxationIterations, kRelaxationBend);
       }
       timer.end("quad relaxation");
+    }
+    if (options.fit) {
+      fit_to_surface(extracted.mesh.V, extracted.mesh.F, mesh.V, mesh.F,
+                     [&](int a, int b) { return extracted.is_locked(a, b); }, vertex_projection(surface, extracted),
+                     SurfaceFitOptions(), progress);
+      timer.end("fitting");
     }
     Mesh out = clean_mesh(extracted.mesh).mesh;
     if (options.quads) {

@@ -10,6 +10,7 @@
 #include "tessa/mesh_cleaning.h"
 #include "tessa/parallel.h"
 #include "tessa/small_angle_repair.h"
+#include "tessa/surface_fitting.h"
 
 namespace tessa {
 namespace {
@@ -64,10 +65,16 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
       repair.max_distance = kRepairDistance * sizing.edge_length;
       std::vector<char> pinned = pinned_to_features(out.F, fixed_vertex, locked);
       repair_small_angles(out.V, out.F, pinned, locked, project_vertex, repair, progress);
+      timer.end("repair");
+    }
+    if (options.fit) {
+      fit_to_surface(out.V, out.F, mesh.V, mesh.F, [&](int a, int b) { return extracted.is_locked(a, b); },
+                     vertex_projection(surface, extracted), SurfaceFitOptions(), progress);
+      timer.end("fitting");
     }
     result.mesh = surface.to_input_frame(clean_mesh(out).mesh);
     result.topology_kept = same_topology(surface.topology, result.mesh);
-    timer.end(options.smoothing > 0 ? "repair" : "smoothing");
+    timer.end("cleaning");
     progress.report(1.0);
     return result;
   });
