@@ -31,7 +31,8 @@ struct SurfaceFitOptions {
   // least squares: 2 is Hoppe's; larger p evens out the largest distances, which the Hausdorff
   // distance measures.
   int exponent = 6;
-  // A move may not take the triangles around the vertex below these (where they were not already).
+  // A move may not take the triangles around the vertex below these (where they were not already;
+  // min_quality 0: no bound on Q).
   double min_angle_deg = 30;
   double min_quality = 0.5;
 };

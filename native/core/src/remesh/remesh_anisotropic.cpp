@@ -274,9 +274,12 @@ RemeshResult remesh_anisotropic_once(const Mesh& input, const AnisotropicOptions
       timer.end("quad relaxation");
     }
     if (options.fit) {
+      SurfaceFitOptions fit;  // with the repair's bounds: stretched triangles are the aim
+      fit.min_angle_deg = repair.min_angle_deg;
+      fit.min_quality = repair.min_quality;
       fit_to_surface(extracted.mesh.V, extracted.mesh.F, mesh.V, mesh.F,
                      [&](int a, int b) { return extracted.is_locked(a, b); }, vertex_projection(surface, extracted),
-                     SurfaceFitOptions(), progress);
+                     fit, progress);
       timer.end("fitting");
     }
     Mesh out = clean_mesh(extracted.mesh).mesh;

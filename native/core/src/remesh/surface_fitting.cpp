@@ -72,7 +72,8 @@ double shape(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
   const Eigen::Vector3d ab = (b - a).normalized(), bc = (c - b).normalized(), ca = (a - c).normalized();
   const double largest_cosine = std::max({-ab.dot(ca), -bc.dot(ab), -ca.dot(bc)});
   const double smallest = std::acos(std::clamp(largest_cosine, -1.0, 1.0));
-  return std::min(smallest * 180.0 / kPi / options.min_angle_deg, triangle_quality(a, b, c) / options.min_quality);
+  const double angle = smallest * 180.0 / kPi / options.min_angle_deg;
+  return options.min_quality > 0 ? std::min(angle, triangle_quality(a, b, c) / options.min_quality) : angle;
 }
 
 }  // namespace
