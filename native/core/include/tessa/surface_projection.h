@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "tessa/closest_point.h"
@@ -23,6 +24,10 @@ class SurfaceProjection {
   // The nearest point to `query` on the sheet around `facet` (< 0: anywhere on the surface).
   ClosestPoint::Hit operator()(const Eigen::Vector3d& query, int facet) const;
   const ClosestPoint& global() const { return global_; }
+  // The facets around vertex v, as the range [first, second).
+  std::pair<const int*, const int*> facets_around(int v) const {
+    return {vertex_facets_.data() + vertex_offsets_[size_t(v)], vertex_facets_.data() + vertex_offsets_[size_t(v) + 1]};
+  }
 
  private:
   const Eigen::MatrixXd& V_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tessa/closest_point.h"
+#include "tessa/polygon_edges.h"
 #include "tessa/quality.h"
 #include "tessa/surface_projection.h"
 
@@ -84,41 +85,25 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
                     const SurfaceFitOptions& options, Progress& progress) {
   const Eigen::Index n = V.rows(), m = F.rows();
   if (m == 0 || options.iterations <= 0) return;
-  // The faces around each vertex, and the neighbours of each vertex along the boundaries (edges with
-  // one face) and creases: a vertex on such a curve moves across it; one at a corner (more or fewer
-  // than two neighbours) along its normal, as an interior vertex does.
-  std::vector<int> offset(size_t(n) + 1, 0), faces_of(size_t(3 * m));
-  for (Eigen::Index f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) ++offset[size_t(F(f, k)) + 1];
-  for (Eigen::Index v = 0; v < n; ++v) offset[size_t(v) + 1] += offset[size_t(v)];
-  {
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (Eigen::Index f = 0; f < m; ++f)
-      for (int k = 0; k < 3; ++k) faces_of[size_t(fill[size_t(F(f, k))]++)] = int(f);
-  }
-  std::vector<uint64_t> edges;
-  edges.reserve(size_t(3 * m));
-  for (Eigen::Index f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = uint32_t(F(f, k)), b = uint32_t(F(f, (k + 1) % 3));
-      edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  std::vector<std::vector<int>> along(static_cast<size_t>(n));
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const int a = int(edges[i] >> 32), b = int(edges[i] & 0xffffffffu);
-    if (j - i == 1 || locked(a, b)) along[size_t(a)].push_back(b), along[size_t(b)].push_back(a);
-    i = j;
-  }
-
   double mesh_area = 0;
   for (Eigen::Index f = 0; f < m; ++f) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     mesh_area += 0.5 * (b - a).cross(c - a).norm();
   }
   if (!(mesh_area > 0)) return;
+  // Its walks follow V as it moves; its tree, for the first queries, holds the mesh as it was.
+  const SurfaceProjection mesh(V, F);
+  // The neighbours of each vertex along the boundaries (edges with one face) and creases: a vertex on
+  // such a curve moves across it; one at a corner (more or fewer than two neighbours) along its
+  // normal, as an interior vertex does.
+  const PolygonEdges edges = triangle_edges(F, n);
+  const EdgeCorners corners = edge_corners(edges);
+  std::vector<std::vector<int>> along(static_cast<size_t>(n));
+  for (Eigen::Index e = 0; e < edges.E.rows(); ++e) {
+    const int a = edges.E(e, 0), b = edges.E(e, 1);
+    if (corners.count(e) == 1 || locked(a, b)) along[size_t(a)].push_back(b), along[size_t(b)].push_back(a);
+  }
+
   const std::vector<Sample> samples = surface_samples(SV, SF, mesh_area / double(m) / options.samples_per_face);
 
   auto face_normal = [&](int f) -> Eigen::Vector3d {
@@ -133,8 +118,6 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
   std::vector<Eigen::Vector3d> before;  // per face around a vertex, its unit normal before a move
   std::vector<double> after;            // ... and its shape after
   const int half_power = std::max(0, options.exponent / 2 - 1);  // |r|^(p-2) = (|r|²)^(p/2-1)
-  // Its walks follow V as it moves; its tree, for the first queries, holds the mesh as it was.
-  const SurfaceProjection mesh(V, F);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     tbb::parallel_for(size_t(0), samples.size(), kSampleBlock, [&](size_t begin) {
       progress.check();
@@ -175,8 +158,8 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
     for (Eigen::Index v = 0; v < n; ++v) {
       const std::vector<int>& curve = along[size_t(v)];
       if (!(weight[v] > 0)) continue;
-      const int* ring = faces_of.data() + offset[size_t(v)];
-      const int ring_size = offset[size_t(v) + 1] - offset[size_t(v)];
+      const auto [ring, ring_end] = mesh.facets_around(int(v));
+      const int ring_size = int(ring_end - ring);
       Eigen::Vector3d move = kDamping * residual.row(v).transpose() / weight[v];
       if (curve.size() == 2) {
         // Across the curve, not along it, where its vertices are spaced as the remesher left them.
