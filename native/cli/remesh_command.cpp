@@ -32,7 +32,7 @@ void add_remesh_command(CLI::App& app, Context& context) {
   command->add_option("--feature-angle", args->options.feature_angle, "Keep edges bending more than this (degrees) as creases")
       ->default_val(45.0)->check(CLI::Range(0.0, 180.0));
   auto* smoothing =
-      command->add_option("--smoothing", args->options.smoothing, "Centroidal Delaunay smoothing iterations after extraction")
+      command->add_option("--smoothing", args->options.smoothing, "Centroidal Delaunay smoothing iterations after extraction, then moves that raise triangle quality (0: neither)")
           ->default_val(10)->check(CLI::NonNegativeNumber);
   auto* anisotropy = command
       ->add_option("--anisotropy", args->anisotropy,

@@ -150,7 +150,8 @@ preserve_boundary: keep the boundary loops exactly. project: put vertices on the
 fit: then move them off it to fit the surface (least squares weighted to the largest distances):
 the mesh lies on both sides of the surface instead of inside its convex parts, and is nearer to it
 (False: vertices stay on the input surface).
-smoothing: iterations of constrained centroidal Delaunay smoothing after extraction.
+smoothing: iterations of constrained centroidal Delaunay smoothing after extraction, then moves of
+the vertices that raise the Q of their triangles (0: neither).
 weights: per-vertex density (edge length scales with weight^-1/4). seed: random seed. threads: 0 all.
 report: the quality report of the result against the input (keys of quality_report) plus
 "seconds" per phase, "feature_vertices", "rvd_evaluations", "refinements" (times the vertex count

@@ -57,8 +57,9 @@ TEST(Remesh, SphereKeepsTopologyAndShape) {
   EXPECT_GE(q.q_mean, 0.92);
   EXPECT_GE(q.min_angle_deg, 25.0);
   EXPECT_EQ(q.pct_angles_below_30, 0.0);
-  // The vertices lie near the input, which is within its chordal error of the unit sphere.
-  for (Eigen::Index v = 0; v < result.mesh.V.rows(); ++v) EXPECT_NEAR(result.mesh.V.row(v).norm(), 1.0, 2e-3);
+  // The fit moves the vertices off the sphere by up to the chordal error of the triangles: 2.4e-3 at
+  // the centre of one with 0.12-long edges (1,000 vertices).
+  for (Eigen::Index v = 0; v < result.mesh.V.rows(); ++v) EXPECT_NEAR(result.mesh.V.row(v).norm(), 1.0, 2.5e-3);
 }
 
 // The fit to the surface moves the vertices of the same triangles off the input, which brings the

@@ -208,7 +208,7 @@ TEST(SmallAngleRepair, RemeshedTorusAndSphereHaveNoAngleBelowThirty) {
     const QualityReport q = test::quality_of(result.mesh, &mesh);
     EXPECT_GE(q.min_angle_deg, 30.0) << name;
     EXPECT_GE(q.q_min, 0.5) << name;
-    EXPECT_GE(q.q_mean, 0.93) << name;
+    EXPECT_GE(q.q_mean, 0.945) << name;
     ASSERT_TRUE(q.genus.has_value()) << name;
     EXPECT_EQ(*q.genus, genus) << name;
     EXPECT_EQ(q.components, 1) << name;

@@ -25,7 +25,7 @@ def test_torus_keeps_genus_and_reports_against_the_input():
     assert abs(report["vertices"] - 1200) <= 36
     assert report["q_mean"] >= 0.9
     assert 0 <= report["hausdorff_pct_diag"] < 0.5
-    assert set(report["seconds"]) >= {"cvt", "extraction", "smoothing"}
+    assert set(report["seconds"]) >= {"cvt", "extraction", "smoothing", "quality"}
     assert tessa.quality_report(V2, F2)["genus"] == 1
 
 

@@ -47,6 +47,9 @@ std::vector<std::pair<std::string, ReportValue>> report_fields(const QualityRepo
 // Q of one triangle (0 when degenerate).
 double triangle_quality(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
+// The smallest angle (radians) of one triangle (0 when two corners coincide).
+double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
 // Q per face of (V, F).
 Eigen::VectorXd face_quality(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 

@@ -41,7 +41,9 @@ struct RemeshOptions {
 };
 
 struct IsotropicOptions : RemeshOptions {
-  int smoothing = 10;          // constrained centroidal Delaunay iterations after extraction
+  // Constrained centroidal Delaunay iterations after extraction (ccdm.h), then the quality
+  // smoothing (quality_smoothing.h); 0: neither.
+  int smoothing = 10;
 };
 
 struct RemeshResult {

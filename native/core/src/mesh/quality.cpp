@@ -59,6 +59,10 @@ double triangle_quality(const Eigen::Vector3d& a_, const Eigen::Vector3d& b_, co
   return std::min(1.0, 6.0 * area / (std::sqrt(3.0) * half_perimeter * longest));
 }
 
+double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return angle_extremes(a, b, c)[0];
+}
+
 Eigen::VectorXd face_quality(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   Eigen::VectorXd Q(F.rows());
   tbb::parallel_for(Eigen::Index(0), F.rows(), [&](Eigen::Index f) {

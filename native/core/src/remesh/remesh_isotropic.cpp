@@ -9,6 +9,7 @@
 #include "tessa/ccdm.h"
 #include "tessa/mesh_cleaning.h"
 #include "tessa/parallel.h"
+#include "tessa/quality_smoothing.h"
 #include "tessa/small_angle_repair.h"
 #include "tessa/surface_fitting.h"
 
@@ -58,13 +59,23 @@ RemeshResult remesh_isotropic_once(const Mesh& input, const IsotropicOptions& op
       auto locked = [&](int a, int b) { return extracted.is_locked(a, b); };
       CcdmOptions ccdm;
       ccdm.iterations = options.smoothing;
-      auto phase = progress.phase(0.95, 1.0);
-      centroidal_delaunay_smoothing(out.V, out.F, fixed_vertex, locked, project_vertex, vertex_density, ccdm, progress);
+      {
+        auto phase = progress.phase(0.95, 0.97);
+        centroidal_delaunay_smoothing(out.V, out.F, fixed_vertex, locked, project_vertex, vertex_density, ccdm, progress);
+      }
       timer.end("smoothing");
+      {
+        auto phase = progress.phase(0.97, 0.99);
+        quality_smoothing(out.V, out.F, fixed_vertex, project_vertex, QualitySmoothingOptions(), progress);
+      }
+      timer.end("quality");
       SmallAngleOptions repair;
       repair.max_distance = kRepairDistance * sizing.edge_length;
       std::vector<char> pinned = pinned_to_features(out.F, fixed_vertex, locked);
-      repair_small_angles(out.V, out.F, pinned, locked, project_vertex, repair, progress);
+      {
+        auto phase = progress.phase(0.99, 1.0);
+        repair_small_angles(out.V, out.F, pinned, locked, project_vertex, repair, progress);
+      }
       timer.end("repair");
     }
     if (options.fit) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <unordered_set>
 
+#include "tangent_search.h"
 #include "tessa/ccdm.h"
 #include "tessa/quality.h"
 #include "tessa/surface_projection.h"
@@ -39,15 +40,6 @@ uint64_t edge_key(int a, int b) {
 }
 
 Eigen::Vector3d normal(const Triangle& t) { return (t[1] - t[0]).cross(t[2] - t[0]); }
-
-double smallest_angle(const Triangle& t) {
-  double smallest = kPi;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d u = t[(k + 1) % 3] - t[k], w = t[(k + 2) % 3] - t[k];
-    smallest = std::min(smallest, std::atan2(u.cross(w).norm(), u.dot(w)));
-  }
-  return smallest;
-}
 
 // How far triangles are from the targets: their smallest angle and their smallest Q, each over its
 // target (below 1: under it).
@@ -80,7 +72,7 @@ class Repair {
 
   Score score(const Triangle& t) const {
     Score s;
-    if (limit_ > 0) s.angle = smallest_angle(t) / limit_;
+    if (limit_ > 0) s.angle = smallest_angle(t[0], t[1], t[2]) / limit_;
     if (options_.min_quality > 0) s.quality = triangle_quality(t[0], t[1], t[2]) / options_.min_quality;
     return s;
   }
@@ -369,16 +361,7 @@ Score Repair::move_to_best_ring(int v) {
   };
   for (const Eigen::Vector3d& target : {Eigen::Vector3d(apexes / count), Eigen::Vector3d(centre / count)})
     for (const double fraction : {1.0, 0.5, 0.25}) consider(start + fraction * (target - start));
-  const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-  double step = kFirstStep * edge_sum / count;
-  for (int i = 0; i < kSearchSteps; ++i) {
-    const Eigen::Vector3d from = best_place;
-    for (int k = 0; k < 8; ++k) {
-      const double angle = kPi * k / 4;
-      consider(from + step * (std::cos(angle) * t1 + std::sin(angle) * t2));
-    }
-    if (best_place == from) step *= 0.5;
-  }
+  tangent_compass_search(n, kFirstStep * edge_sum / count, kSearchSteps, best_place, consider);
   project_(v, best_place);  // leaves the vertex's facet hint where it ends up
   V_.row(v) = best_place.transpose();
   return best;

@@ -70,10 +70,7 @@ std::vector<Sample> surface_samples(const Eigen::MatrixXd& SV, const Eigen::Matr
 // The worse of a triangle's smallest angle and Q, each over its target.
 double shape(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
              const SurfaceFitOptions& options) {
-  const Eigen::Vector3d ab = (b - a).normalized(), bc = (c - b).normalized(), ca = (a - c).normalized();
-  const double largest_cosine = std::max({-ab.dot(ca), -bc.dot(ab), -ca.dot(bc)});
-  const double smallest = std::acos(std::clamp(largest_cosine, -1.0, 1.0));
-  const double angle = smallest * 180.0 / kPi / options.min_angle_deg;
+  const double angle = smallest_angle(a, b, c) * 180.0 / kPi / options.min_angle_deg;
   return options.min_quality > 0 ? std::min(angle, triangle_quality(a, b, c) / options.min_quality) : angle;
 }
 

@@ -1,0 +1,120 @@
+#include "tessa/quality_smoothing.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "tangent_search.h"
+#include "tessa/quality.h"
+
+namespace tessa {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// A move may tilt a face by at most this much (as the centroidal smoothing's moves).
+const double kCosMaxTilt = std::cos(30.0 * kPi / 180.0);
+// The compass search: first step (times the mean edge length around the vertex), steps.
+constexpr double kFirstStep = 0.1;
+constexpr int kSearchSteps = 3;
+
+// Vertices of F in colour classes: no two vertices of a class share an edge. Greedy, in index order.
+std::vector<std::vector<int>> independent_sets(const std::vector<std::vector<int>>& around, const Eigen::MatrixXi& F) {
+  const size_t n = around.size();
+  std::vector<int> colour(n, -1);
+  std::vector<std::vector<int>> sets;
+  std::vector<char> taken;
+  for (size_t v = 0; v < n; ++v) {
+    if (around[v].empty()) continue;
+    taken.assign(sets.size() + 1, 0);
+    for (const int f : around[v])
+      for (int k = 0; k < 3; ++k)
+        if (colour[size_t(F(f, k))] >= 0) taken[size_t(colour[size_t(F(f, k))])] = 1;
+    size_t c = 0;
+    while (taken[c]) ++c;
+    if (c == sets.size()) sets.emplace_back();
+    sets[c].push_back(int(v));
+    colour[v] = int(c);
+  }
+  return sets;
+}
+
+}  // namespace
+
+void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<char>& fixed,
+                       const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project,
+                       const QualitySmoothingOptions& options, Progress& progress) {
+  std::vector<std::vector<int>> around(size_t(V.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) around[size_t(F(f, k))].push_back(int(f));
+  const std::vector<std::vector<int>> sets = independent_sets(around, F);
+  const double min_angle = options.min_angle_deg * kPi / 180.0;
+  const double cos_max_bend = std::cos(options.max_bend_deg * kPi / 180.0);
+
+  auto move = [&](int v) {
+    const std::vector<int>& ring = around[size_t(v)];
+    const Eigen::Vector3d start = V.row(v).transpose();
+    auto corner = [&](int f, int k, const Eigen::Vector3d& x) -> Eigen::Vector3d {
+      return F(f, k) == v ? x : Eigen::Vector3d(V.row(F(f, k)).transpose());
+    };
+    std::vector<Eigen::Vector3d> normals(ring.size());
+    Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();
+    double edge_sum = 0;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const int f = ring[i];
+      normals[i] = (corner(f, 1, start) - corner(f, 0, start)).cross(corner(f, 2, start) - corner(f, 0, start));
+      normal_sum += normals[i];
+      for (int k = 0; k < 3; ++k) edge_sum += (corner(f, k, start) - start).norm();
+    }
+    if (!(normal_sum.norm() > 0) || !(edge_sum > 0)) return;
+    const Eigen::Vector3d n = normal_sum.normalized();
+    for (const Eigen::Vector3d& face_normal : normals)
+      if (!(face_normal.dot(n) > cos_max_bend * face_normal.norm())) return;
+    // Summed Q of the ring with v at x; -1 when a face would tilt too far.
+    auto ring_quality = [&](const Eigen::Vector3d& x) {
+      double sum = 0;
+      for (size_t i = 0; i < ring.size(); ++i) {
+        const int f = ring[i];
+        const Eigen::Vector3d a = corner(f, 0, x), b = corner(f, 1, x), c = corner(f, 2, x);
+        const Eigen::Vector3d moved_normal = (b - a).cross(c - a);
+        if (!(moved_normal.dot(normals[i]) > kCosMaxTilt * moved_normal.norm() * normals[i].norm())) return -1.0;
+        sum += triangle_quality(a, b, c);
+      }
+      return sum;
+    };
+    auto ring_smallest_angle = [&](const Eigen::Vector3d& x) {
+      double least = kPi;
+      for (const int f : ring) least = std::min(least, smallest_angle(corner(f, 0, x), corner(f, 1, x), corner(f, 2, x)));
+      return least;
+    };
+    double best = ring_quality(start);
+    const double angle_bound = std::min(ring_smallest_angle(start), min_angle);
+    Eigen::Vector3d best_place = start;
+    auto consider = [&](const Eigen::Vector3d& x) {
+      Eigen::Vector3d step = x - start;
+      step -= step.dot(n) * n;
+      const Eigen::Vector3d place = project(v, start + step);
+      const double quality = ring_quality(place);
+      if (quality > best && ring_smallest_angle(place) >= angle_bound) best = quality, best_place = place;
+    };
+    // Each edge at v is counted by both of its faces.
+    tangent_compass_search(n, kFirstStep * edge_sum / (2.0 * double(ring.size())), kSearchSteps, best_place, consider);
+    if (best_place != start) {
+      project(v, best_place);  // leaves the vertex's facet hint where it ends up
+      V.row(v) = best_place.transpose();
+    }
+  };
+
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    for (const std::vector<int>& set : sets) {
+      progress.check();
+      tbb::parallel_for(size_t(0), set.size(), [&](size_t i) {
+        if (!fixed[size_t(set[i])]) move(set[i]);
+      });
+    }
+    progress.report(double(iteration + 1) / options.iterations);
+  }
+}
+
+}  // namespace tessa
