@@ -35,16 +35,19 @@ Eigen::MatrixXd jittered_square(const Mesh& grid, double amount, std::vector<cha
 auto onto_plane = [](int, const Eigen::Vector3d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); };
 
 // The grid's right triangles (Q 0.717) become better shaped, the moved vertices stay on the plane,
-// the fixed boundary stays, and no new angle falls under 30°.
+// the fixed boundary stays, and no new angle falls under 30° nor Q under 0.7.
 TEST(QualitySmoothing, JitteredGridGetsBetterShapedOnItsPlane) {
   const Mesh grid = test::unit_square_grid(12);
   std::vector<char> boundary;
   Eigen::MatrixXd V = jittered_square(grid, 0.02, boundary);
   const Eigen::MatrixXd before = V;
-  const double q_before = face_quality(V, grid.F).mean(), angle_before = min_angle_deg(V, grid.F);
+  const Eigen::VectorXd q_before = face_quality(V, grid.F);
+  const double angle_before = min_angle_deg(V, grid.F);
   Progress progress;
   quality_smoothing(V, grid.F, boundary, onto_plane, {}, progress);
-  EXPECT_GT(face_quality(V, grid.F).mean(), q_before + 0.03);
+  const Eigen::VectorXd q_after = face_quality(V, grid.F);
+  EXPECT_GT(q_after.mean(), q_before.mean() + 0.02);
+  EXPECT_GE(q_after.minCoeff(), std::min(q_before.minCoeff(), 0.7) - 1e-12);
   EXPECT_GE(min_angle_deg(V, grid.F), std::min(angle_before, 30.0) - 1e-9);
   EXPECT_TRUE(V.col(2).isZero());
   int moved = 0;

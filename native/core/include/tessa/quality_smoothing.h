@@ -21,8 +21,10 @@ namespace tessa {
 
 struct QualitySmoothingOptions {
   int iterations = 3;
-  // A move may not take a triangle around the vertex below this angle where none was below it.
+  // A move may not take a triangle around the vertex below this angle, or this Q, where none was
+  // below it.
   double min_angle_deg = 30;
+  double min_quality = 0.7;
   // Vertices whose faces turn from their normal by more than this stay where they are.
   double max_bend_deg = 20;
 };

@@ -71,15 +71,18 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
     const Eigen::Vector3d n = normal_sum.normalized();
     for (const Eigen::Vector3d& face_normal : normals)
       if (!(face_normal.dot(n) > cos_max_bend * face_normal.norm())) return;
-    // Summed Q of the ring with v at x; -1 when a face would tilt too far.
-    auto ring_quality = [&](const Eigen::Vector3d& x) {
+    // The summed and the smallest Q of the ring with v at x; a sum of -1 when a face would tilt too far.
+    auto ring_quality = [&](const Eigen::Vector3d& x, double& least) {
       double sum = 0;
+      least = 1;
       for (size_t i = 0; i < ring.size(); ++i) {
         const int f = ring[i];
         const Eigen::Vector3d a = corner(f, 0, x), b = corner(f, 1, x), c = corner(f, 2, x);
         const Eigen::Vector3d moved_normal = (b - a).cross(c - a);
         if (!(moved_normal.dot(normals[i]) > kCosMaxTilt * moved_normal.norm() * normals[i].norm())) return -1.0;
-        sum += triangle_quality(a, b, c);
+        const double q = triangle_quality(a, b, c);
+        sum += q;
+        least = std::min(least, q);
       }
       return sum;
     };
@@ -88,15 +91,19 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
       for (const int f : ring) least = std::min(least, smallest_angle(corner(f, 0, x), corner(f, 1, x), corner(f, 2, x)));
       return least;
     };
-    double best = ring_quality(start);
+    double least_quality;
+    double best = ring_quality(start, least_quality);
+    const double quality_bound = std::min(least_quality, options.min_quality);
     const double angle_bound = std::min(ring_smallest_angle(start), min_angle);
     Eigen::Vector3d best_place = start;
     auto consider = [&](const Eigen::Vector3d& x) {
       Eigen::Vector3d step = x - start;
       step -= step.dot(n) * n;
       const Eigen::Vector3d place = project(v, start + step);
-      const double quality = ring_quality(place);
-      if (quality > best && ring_smallest_angle(place) >= angle_bound) best = quality, best_place = place;
+      double least;
+      const double quality = ring_quality(place, least);
+      if (quality > best && least >= quality_bound && ring_smallest_angle(place) >= angle_bound)
+        best = quality, best_place = place;
     };
     // Each edge at v is counted by both of its faces.
     tangent_compass_search(n, kFirstStep * edge_sum / (2.0 * double(ring.size())), kSearchSteps, best_place, consider);
