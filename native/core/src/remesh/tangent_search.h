@@ -13,12 +13,12 @@ namespace tessa {
 template <class Consider>
 void tangent_compass_search(const Eigen::Vector3d& normal, double step, int steps, const Eigen::Vector3d& best,
                             Consider&& consider) {
-  constexpr double kQuarterTurn = 1.57079632679489661923;
+  constexpr double kEighthTurn = 0.78539816339744830962;  // π/4
   const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
   for (int i = 0; i < steps; ++i) {
     const Eigen::Vector3d from = best;
     for (int k = 0; k < 8; ++k) {
-      const double angle = 0.5 * kQuarterTurn * k;
+      const double angle = kEighthTurn * k;
       consider(Eigen::Vector3d(from + step * (std::cos(angle) * t1 + std::sin(angle) * t2)));
     }
     if (best == from) step *= 0.5;
