@@ -26,7 +26,9 @@ namespace tessa {
 struct SurfaceFitOptions {
   int iterations = 8;
   // Samples of the surface per mean face area of the mesh (each surface facet has at least one).
-  double samples_per_face = 4;
+  // Fewer leave the farthest points of large surface facets, which the energy is after, between
+  // samples.
+  double samples_per_face = 8;
   // Even p of the energy Σ |r|^p over the samples' distances r to the mesh, minimised by reweighted
   // least squares: 2 is Hoppe's; larger p evens out the largest distances, which the Hausdorff
   // distance measures.
