@@ -31,6 +31,13 @@ TEST(Topology, Tetrahedron) {
   EXPECT_EQ(t.genus, 0);
 }
 
+// Faces {0,1,2}, {0,3,1}, {0,2,3}, {1,3,2}; vertex 4 is on none.
+TEST(Topology, VertexFacesOfATetrahedron) {
+  const std::vector<std::vector<int>> faces = vertex_faces(test::tetrahedron().F, 5);
+  const std::vector<std::vector<int>> expected{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}, {}};
+  EXPECT_EQ(faces, expected);
+}
+
 TEST(Topology, Icosphere) {
   const Mesh m = test::icosphere(3);
   ASSERT_EQ(m.V.rows(), 642);

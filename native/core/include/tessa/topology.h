@@ -32,6 +32,9 @@ struct Topology {
 // Throws InputError when F is not m×3 or an index is outside [0, num_vertices).
 Topology mesh_topology(const Eigen::MatrixXi& F, long long num_vertices);
 
+// The faces around each of the num_vertices vertices, in increasing order.
+std::vector<std::vector<int>> vertex_faces(const Eigen::MatrixXi& F, long long num_vertices);
+
 // The boundary loops as vertex index sequences, each loop in the order of its edges (the first vertex
 // is not repeated at the end). Orientation follows the faces when they are consistently oriented.
 std::vector<std::vector<int>> boundary_loops(const Eigen::MatrixXi& F);

@@ -104,9 +104,7 @@ std::vector<std::vector<int>> join_copies_on_loops(const Eigen::MatrixXd& V, Eig
                                                    std::vector<std::vector<int>> loops,
                                                    const std::vector<int>& origin, std::vector<int>& renamed,
                                                    const std::function<bool(int a, int b)>& keep) {
-  std::vector<std::vector<int>> faces_of{renamed.size()};
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) faces_of[size_t(F(f, k))].push_back(int(f));
+  std::vector<std::vector<int>> faces_of = vertex_faces(F, (long long)renamed.size());
   auto neighbours = [&](int v) {
     std::vector<int> around;
     for (int f : faces_of[size_t(v)])

@@ -242,4 +242,11 @@ Topology mesh_topology(const Eigen::MatrixXi& F, long long num_vertices) {
   return t;
 }
 
+std::vector<std::vector<int>> vertex_faces(const Eigen::MatrixXi& F, long long num_vertices) {
+  std::vector<std::vector<int>> faces(static_cast<size_t>(num_vertices));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) faces[size_t(F(f, k))].push_back(int(f));
+  return faces;
+}
+
 }  // namespace tessa

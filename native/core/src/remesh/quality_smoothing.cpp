@@ -8,6 +8,7 @@
 
 #include "tangent_search.h"
 #include "tessa/quality.h"
+#include "tessa/topology.h"
 
 namespace tessa {
 namespace {
@@ -45,9 +46,7 @@ std::vector<std::vector<int>> independent_sets(const std::vector<std::vector<int
 void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<char>& fixed,
                        const std::function<Eigen::Vector3d(int vertex, const Eigen::Vector3d& point)>& project,
                        const QualitySmoothingOptions& options, Progress& progress) {
-  std::vector<std::vector<int>> around(size_t(V.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) around[size_t(F(f, k))].push_back(int(f));
+  const std::vector<std::vector<int>> around = vertex_faces(F, V.rows());
   const std::vector<std::vector<int>> sets = independent_sets(around, F);
   const double min_angle = options.min_angle_deg * kPi / 180.0;
   const double cos_max_bend = std::cos(options.max_bend_deg * kPi / 180.0);

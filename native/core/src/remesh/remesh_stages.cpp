@@ -256,9 +256,7 @@ typename RestrictedVoronoiDiagram<D>::Points lift_seeds(const Surface& surface, 
     P = seeds.points;
     return P;
   }
-  std::vector<std::vector<int>> vertex_facets(size_t(surface.mesh.V.rows()));
-  for (Eigen::Index f = 0; f < surface.mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) vertex_facets[size_t(surface.mesh.F(f, k))].push_back(int(f));
+  const std::vector<std::vector<int>> vertex_facets = vertex_faces(surface.mesh.F, surface.mesh.V.rows());
   std::vector<std::vector<Eigen::Matrix<double, 1, D>>> further(size_t(seeds.fixed_count));
   tbb::parallel_for(Eigen::Index(0), P.rows(), [&](Eigen::Index i) {
     const Eigen::Vector3d p = seeds.points.row(i).transpose();

@@ -13,6 +13,7 @@
 #include "tessa/ccdm.h"
 #include "tessa/quality.h"
 #include "tessa/surface_projection.h"
+#include "tessa/topology.h"
 #include "tessa/triangle_connectivity.h"
 
 namespace tessa {
@@ -122,11 +123,7 @@ class Repair {
     return farthest(after, near) <= std::max(options_.max_distance, farthest(before, near));
   }
   // The faces around each vertex, from F_.
-  void index_faces() {
-    around_.assign(size_t(V_.rows()), {});
-    for (Eigen::Index f = 0; f < F_.rows(); ++f)
-      for (int k = 0; k < 3; ++k) around_[F_(f, k)].push_back(int(f));
-  }
+  void index_faces() { around_ = vertex_faces(F_, V_.rows()); }
   // The triangles around v with v at x.
   std::vector<Triangle> triangles_around(int v, const Eigen::Vector3d& x) const {
     std::vector<Triangle> triangles;
