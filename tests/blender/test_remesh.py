@@ -147,11 +147,11 @@ def test_spot_with_its_uv_map_into_a_new_object():
     span = np.ptp(uv.reshape(-1, 3, 2), axis=1).max(axis=1)
     original_span = np.ptp(original[meshio.triangle_corners(spot.data)], axis=1).max(axis=1)
     # Triangles as small in UV as the input's (3,000 vertices for 2,930), none across an island's edge.
-    # A corner beyond its face's chart extends the chart's nearest face, which stretches that face to
-    # a span of 0.25 here; one across any of the seams that jump by more than 0.35 (121 of the 277
-    # seam vertices) would span more.
+    # A corner beyond its face's chart extends the chart's facet nearest to it, which gives a span of
+    # 0.2 at most here; one across any of the seams that jump by more than 0.35 (121 of the 277 seam
+    # vertices) would span more.
     assert np.percentile(span, 99) < 1.2 * np.percentile(original_span, 99)
-    assert span.max() < 0.3, span.max()
+    assert span.max() < 0.25, span.max()
     assert result.tessa_remesh.reference == "Spot" and result.tessa_remesh.carried_over == "1 UV map"
 
 

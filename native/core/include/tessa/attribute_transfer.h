@@ -5,8 +5,9 @@
 // face takes all of its corners from one chart: the source faces around its centroid's closest
 // point, grown across the edges whose shared corners carry the same values, as far as twice the
 // face's radius (a chart can meet itself across a seam, as a UV sphere's does). A corner whose
-// closest point lies in that chart is interpolated there; one that falls outside it extends the
-// chart's nearest face linearly, so that no new face straddles a seam.
+// closest point lies in that chart is interpolated there; one that falls outside it extends, linearly,
+// the chart's facet nearest to it, so that no new face straddles a seam and the values run on across
+// the chart's border where the corner crosses it.
 #pragma once
 
 #include <Eigen/Core>

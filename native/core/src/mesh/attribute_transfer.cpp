@@ -12,6 +12,7 @@
 
 #include "tessa/errors.h"
 #include "tessa/closest_point.h"
+#include "tessa/surface_projection.h"
 
 namespace tessa {
 namespace {
@@ -44,13 +45,14 @@ std::vector<std::array<int, 3>> seamless_neighbors(const Eigen::MatrixXi& F, con
 // itself across a seam (a UV sphere's meridian, the fans around its poles), so the chart as a whole
 // does not tell whether two facets are on the same side of a seam; its part around the face does.
 struct LocalChart {
-  std::vector<int> mark, stack;
+  std::vector<int> mark, stack, facets;
 
   void grow(int home, const Eigen::Vector3d& center, double radius, int stamp,
             const std::vector<std::array<int, 3>>& neighbors, const Eigen::MatrixXd& facet_center,
             const Eigen::VectorXd& facet_radius) {
     if (mark.empty()) mark.assign(neighbors.size(), -1);
     stack.assign(1, home);
+    facets.assign(1, home);
     mark[size_t(home)] = stamp;
     while (!stack.empty()) {
       const int f = stack.back();
@@ -60,6 +62,7 @@ struct LocalChart {
         if ((facet_center.row(g).transpose() - center).norm() - facet_radius[g] > radius) continue;
         mark[size_t(g)] = stamp;
         stack.push_back(g);
+        facets.push_back(g);
       }
     }
   }
@@ -126,8 +129,15 @@ TransferredAttributes transfer_attributes(const Mesh& source, const Eigen::Matri
         ClosestPoint::Hit hit = surface(p);
         Eigen::Vector3d w = hit.barycentric;
         if (!chart.contains(hit.facet, int(f))) {
-          hit.facet = home.facet;
-          w = plane_barycentric(p, corner(source, home.facet, 0), corner(source, home.facet, 1), corner(source, home.facet, 2));
+          // Extend the chart from its facet nearest to the corner: the values go on across the chart's
+          // border there, as far as the corner lies beyond it, and no farther.
+          double nearest = HUGE_VAL;
+          for (const int g : chart.facets) {
+            Eigen::Vector3d clamped;
+            const double d = (closest_point_on_triangle(p, corner(source, g, 0), corner(source, g, 1), corner(source, g, 2), clamped) - p).squaredNorm();
+            if (d < nearest) nearest = d, hit.facet = g;
+          }
+          w = plane_barycentric(p, corner(source, hit.facet, 0), corner(source, hit.facet, 1), corner(source, hit.facet, 2));
         }
         out.corner_values.row(3 * f + k).setZero();
         for (int j = 0; j < 3; ++j) out.corner_values.row(3 * f + k) += w[j] * corner_values.row(3 * hit.facet + j);
