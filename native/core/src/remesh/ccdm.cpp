@@ -8,12 +8,12 @@
 #include <unordered_set>
 
 #include "tessa/triangle_connectivity.h"
+#include "vertex_moves.h"
 
 namespace tessa {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const double kCosMaxTilt = std::cos(30.0 * kPi / 180.0);
 
 Eigen::Vector3d point(const Eigen::MatrixXd& V, int v) { return V.row(v).transpose(); }
 
@@ -124,7 +124,7 @@ void centroidal_delaunay_smoothing(Eigen::MatrixXd& V, Eigen::MatrixXi& F, const
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
       const Eigen::Vector3d before = normal(point(V, F(f, 0)), point(V, F(f, 1)), point(V, F(f, 2)));
       const Eigen::Vector3d after = normal(point(moved, F(f, 0)), point(moved, F(f, 1)), point(moved, F(f, 2)));
-      if (after.dot(before) <= kCosMaxTilt * before.norm() * after.norm())
+      if (!within_tilt_limit(before, after))
         for (int k = 0; k < 3; ++k) undo[F(f, k)] = 1;
     }
     for (Eigen::Index v = 0; v < n; ++v)

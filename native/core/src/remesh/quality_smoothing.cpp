@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tangent_search.h"
+#include "vertex_moves.h"
 #include "tessa/quality.h"
 #include "tessa/topology.h"
 
@@ -14,8 +14,6 @@ namespace tessa {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// A move may tilt a face by at most this much (as the centroidal smoothing's moves).
-const double kCosMaxTilt = std::cos(30.0 * kPi / 180.0);
 // The compass search: first step (times the mean edge length around the vertex), steps.
 constexpr double kFirstStep = 0.1;
 constexpr int kSearchSteps = 3;
@@ -78,7 +76,7 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
         const int f = ring[i];
         const Eigen::Vector3d a = corner(f, 0, x), b = corner(f, 1, x), c = corner(f, 2, x);
         const Eigen::Vector3d moved_normal = (b - a).cross(c - a);
-        if (!(moved_normal.dot(normals[i]) > kCosMaxTilt * moved_normal.norm() * normals[i].norm())) return -1.0;
+        if (!within_tilt_limit(normals[i], moved_normal)) return -1.0;
         const double q = triangle_quality(a, b, c);
         sum += q;
         least = std::min(least, q);

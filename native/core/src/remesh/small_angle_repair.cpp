@@ -9,7 +9,7 @@
 #include <optional>
 #include <unordered_set>
 
-#include "tangent_search.h"
+#include "vertex_moves.h"
 #include "tessa/ccdm.h"
 #include "tessa/quality.h"
 #include "tessa/surface_projection.h"
@@ -22,8 +22,6 @@ namespace {
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
-// A move or a collapse may tilt a face by at most this much (as the smoothing's moves).
-const double kCosMaxTilt = std::cos(30.0 * kPi / 180.0);
 // Flips may bend the surface by this much, and by more for the worst pairs (below half the target).
 const double kCosFlatFlip = std::cos(25.0 * kPi / 180.0), kCosBentFlip = std::cos(60.0 * kPi / 180.0);
 // The pattern search of a move: first step (times the mean edge length around the vertex), steps.
@@ -248,7 +246,7 @@ bool Repair::collapse_shortest_edge(int f, std::vector<char>& alive) {
       Triangle moved;
       for (int k = 0; k < 3; ++k) moved[k] = F_(g, k) == p || F_(g, k) == q ? places[i] : point(V_, F_(g, k));
       const Eigen::Vector3d old_normal = normal(triangle(g)), new_normal = normal(moved);
-      valid = valid && new_normal.dot(old_normal) > kCosMaxTilt * old_normal.norm() * new_normal.norm();
+      valid = valid && within_tilt_limit(old_normal, new_normal);
       after.push_back(moved);
     }
     if (!valid) continue;
@@ -315,7 +313,7 @@ int Repair::collapses(const std::vector<int>& bad, Progress& progress) {
 // Moves free vertex v where the smallest score around it is largest: candidates towards the apexes
 // of the equilateral triangles over the opposite edges and the one-ring's centre, then a pattern
 // search in the tangent plane from the best; each trial projected onto the surface, none tilting a
-// face by more than kCosMaxTilt.
+// face beyond within_tilt_limit.
 Score Repair::move_to_best_ring(int v) {
   const std::vector<int>& ring = around_[v];
   const Eigen::Vector3d start = point(V_, v);
@@ -342,7 +340,7 @@ Score Repair::move_to_best_ring(int v) {
     const std::vector<Triangle> moved = triangles_around(v, x);
     for (size_t i = 0; i < moved.size(); ++i) {
       const Eigen::Vector3d old_normal = normal(before[i]), new_normal = normal(moved[i]);
-      if (new_normal.dot(old_normal) <= kCosMaxTilt * old_normal.norm() * new_normal.norm()) return kFolded;
+      if (!within_tilt_limit(old_normal, new_normal)) return kFolded;
     }
     return score(moved);
   };
