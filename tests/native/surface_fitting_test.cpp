@@ -81,6 +81,28 @@ TEST(SurfaceFitting, BoundaryFollowsTheSurfacesRim) {
   }
 }
 
+// A cone 0.08 high and 0.24 wide on a plane, its tip at (0.53, 0.53): off the vertex (0.5, 0.5) of
+// a grid with edges of 0.125, the cone narrower than two of them. Moving along its normal only, the
+// vertex rises beside the tip (it ended at x = y = 0.498, the mesh 1.80% of the diagonal from the
+// cone); nearest to the farthest samples, it slides towards the tip as it rises.
+TEST(SurfaceFitting, VertexSlidesTowardsAPeakBetweenVertices) {
+  const double height = 0.08, radius = 0.12, tip = 0.53;
+  const Mesh surface = test::grid(240, 240, false, false, [&](double u, double v) {
+    return Eigen::Vector3d(u, v, height * std::max(0.0, 1 - std::hypot(u - tip, v - tip) / radius));
+  });
+  Mesh mesh = test::unit_square_grid(8);
+  Eigen::Index centre = 0;
+  (mesh.V.rowwise() - Eigen::RowVector3d(0.5, 0.5, 0)).rowwise().squaredNorm().minCoeff(&centre);
+  const ClosestPoint closest(surface.V, surface.F);
+  Progress progress;
+  fit_to_surface(mesh.V, mesh.F, surface.V, surface.F, no_creases, projection_onto(closest), SurfaceFitOptions(),
+                 progress);
+  EXPECT_GT(mesh.V(centre, 0), 0.504);
+  EXPECT_GT(mesh.V(centre, 1), 0.504);
+  EXPECT_GT(mesh.V(centre, 2), 0.5 * height);
+  EXPECT_LT(*test::quality_of(mesh, &surface).hausdorff_pct_diag, 1.7);
+}
+
 TEST(SurfaceFitting, SameResultOnAnyThreadCount) {
   const Mesh surface = test::torus(120, 60);
   const Mesh start = test::torus(30, 15);

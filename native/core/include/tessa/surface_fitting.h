@@ -11,9 +11,12 @@
 // samples around it, weighted by their barycentric coordinates: interior vertices and corners along
 // their normal, so that the triangles keep their shape; vertices on boundaries and creases across
 // the curve but not along it, so that a rim follows the notches of the surface's own boundary and a
-// crease bulges out as the surface does. A move is kept only when it leaves the triangles around
-// the vertex unfolded and no worse than the targets of the small-angle repair, and the vertex no
-// farther from the surface than the samples around it are from the mesh.
+// crease bulges out as the surface does. The interior vertices nearest to the farthest samples
+// (within 0.7 of the largest distance) move freely, sideways too: a groove narrower than an edge is
+// followed only by a vertex that slides into it. A move is kept only when it leaves the triangles
+// around the vertex unfolded and no worse than the targets of the small-angle repair, and the
+// vertex no farther from the surface than the samples around it are from the mesh; a free move
+// that is not kept is tried again along the normal.
 #pragma once
 
 #include <Eigen/Core>

@@ -19,6 +19,13 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // A vertex moves at most this fraction of the mean length of its edges in one iteration.
 constexpr double kLargestMove = 0.25;
+// A vertex whose farthest sample is at least this fraction of the farthest of all moves along the
+// surface too, not only along its normal. A groove narrower than an edge (the camel head's eyelids)
+// or a slit's end (its nostrils) is nearest when a vertex slides into it; elsewhere the sideways
+// part of the moves only skews triangles: with every vertex free, Q mean fell from 0.923 to 0.917 on
+// the camel head, with those above 0.7 it is 0.923, and the Hausdorff distance went from 0.339% to
+// 0.308% (seeds 1–8) either way.
+constexpr double kFarthestMovingFreely = 0.7;
 // A move may turn no triangle around the vertex by more than this (a fold in the making).
 const double kCosLargestTurn = std::cos(60.0 * kPi / 180.0);
 constexpr size_t kSampleBlock = 4096;
@@ -147,6 +154,7 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
         farthest[v] = std::max(farthest[v], hits[s].squared_distance);
       }
     }
+    const double freely = kFarthestMovingFreely * kFarthestMovingFreely * farthest.maxCoeff();
     std::vector<double> shape_of_face(static_cast<size_t>(m));
     tbb::parallel_for(Eigen::Index(0), m, [&](Eigen::Index f) {
       shape_of_face[size_t(f)] = shape(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), options);
@@ -157,18 +165,19 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
       if (!(weight[v] > 0)) continue;
       const auto [ring, ring_end] = mesh.facets_around(int(v));
       const int ring_size = int(ring_end - ring);
-      Eigen::Vector3d move = kDamping * residual.row(v).transpose() / weight[v];
+      const Eigen::Vector3d free_move = kDamping * residual.row(v).transpose() / weight[v];
+      Eigen::Vector3d constrained_move = free_move;
       if (curve.size() == 2) {
         // Across the curve, not along it, where its vertices are spaced as the remesher left them.
         const Eigen::Vector3d tangent = V.row(curve[1]) - V.row(curve[0]);
         if (!(tangent.norm() > 0)) continue;
-        move -= move.dot(tangent.normalized()) * tangent.normalized();
+        constrained_move -= free_move.dot(tangent.normalized()) * tangent.normalized();
       } else {
         Eigen::Vector3d normal = Eigen::Vector3d::Zero();
         for (int i = 0; i < ring_size; ++i) normal += face_normal(ring[i]);
         if (!(normal.norm() > 0)) continue;
         normal.normalize();
-        move = normal.dot(move) * normal;
+        constrained_move = normal.dot(free_move) * normal;
       }
       double edge_sum = 0, worst_before = HUGE_VAL;
       before.clear();
@@ -179,23 +188,27 @@ void fit_to_surface(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::M
         worst_before = std::min(worst_before, shape_of_face[size_t(f)]);
       }
       const double largest = kLargestMove * edge_sum / ring_size;
-      if (move.norm() > largest) move *= largest / move.norm();
       const Eigen::RowVector3d old = V.row(v);
-      V.row(v) += move.transpose();
-      const Eigen::Vector3d moved = V.row(v).transpose();
-      // No farther from the surface than the farthest sample around it is from the mesh: past that,
-      // the move trades a distance for a larger one (the lift's long triangles on a rim drew one
-      // out of the surface).
-      bool keep = (moved - project(int(v), moved)).norm() <= std::sqrt(farthest[v]);
-      after.clear();
-      for (int i = 0; i < ring_size && keep; ++i) {
-        const int f = ring[i];
-        const Eigen::Vector3d normal = face_normal(f);
-        after.push_back(shape(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), options));
-        keep = normal.norm() > 0 && normal.normalized().dot(before[size_t(i)]) > kCosLargestTurn &&
-               after.back() >= std::min(worst_before, 1.0);
-      }
-      if (!keep) {
+      auto try_move = [&](Eigen::Vector3d move) {
+        if (move.norm() > largest) move *= largest / move.norm();
+        V.row(v) = old + move.transpose();
+        const Eigen::Vector3d moved = V.row(v).transpose();
+        // No farther from the surface than the farthest sample around it is from the mesh: past
+        // that, the move trades a distance for a larger one (the lift's long triangles on a rim drew
+        // one out of the surface).
+        bool keep = (moved - project(int(v), moved)).norm() <= std::sqrt(farthest[v]);
+        after.clear();
+        for (int i = 0; i < ring_size && keep; ++i) {
+          const int f = ring[i];
+          const Eigen::Vector3d normal = face_normal(f);
+          after.push_back(shape(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)), options));
+          keep = normal.norm() > 0 && normal.normalized().dot(before[size_t(i)]) > kCosLargestTurn &&
+                 after.back() >= std::min(worst_before, 1.0);
+        }
+        return keep;
+      };
+      const bool moves_freely = curve.empty() && farthest[v] >= freely;
+      if (!(moves_freely && try_move(free_move)) && !try_move(constrained_move)) {
         V.row(v) = old;
         continue;
       }
