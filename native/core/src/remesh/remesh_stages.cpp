@@ -15,6 +15,7 @@
 #include "tessa/mesh_repair.h"
 #include "tessa/nearest_neighbors.h"
 #include "tessa/restricted_delaunay.h"
+#include "tessa/sample_elimination.h"
 #include "tessa/sizing.h"
 #include "tessa/topology.h"
 
@@ -35,6 +36,12 @@ constexpr double kClearedDistance = 0.55;
 // the count grows.
 constexpr long long kBubbleVertices = 8;
 constexpr double kBubbleFraction = 0.005;
+// The initial seeds are thinned out of this many times as many random points (Yuksel 2015 finds 3–5
+// enough for blue noise; over seeds 1–8 on the camel head, 3 gave Q mean 0.9285 and 4 0.929), and
+// out of no more than kLargestPool points (100 MB of crowding lists), beyond which the seeds are
+// random.
+constexpr Eigen::Index kOversampling = 4;
+constexpr Eigen::Index kLargestPool = 4'000'000;
 
 uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -396,28 +403,55 @@ Sizing plan_sizing(const Surface& surface, const Embedding& embedding, const Rem
   return sizing;
 }
 
-Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed) {
+Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed, bool spread) {
   const Mesh& mesh = surface.mesh;
   Eigen::VectorXd face_weight(mesh.F.rows());  // seeds of a 2D CVT gather as ρ^(1/2)
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     face_weight[f] = (std::sqrt(sizing.density[mesh.F(f, 0)]) + std::sqrt(sizing.density[mesh.F(f, 1)]) +
                       std::sqrt(sizing.density[mesh.F(f, 2)])) / 3;
   Seeds seeds;
-  seeds.fixed_count = sizing.features.points.rows();
-  const Eigen::Index target = Eigen::Index(sizing.target);
+  const Eigen::Index fixed_count = sizing.features.points.rows();
+  seeds.fixed_count = fixed_count;
+  const Eigen::Index target = Eigen::Index(sizing.target), free_count = target - fixed_count;
   seeds.points.resize(target, 3);
-  seeds.points.topRows(seeds.fixed_count) = sizing.features.points;
-  std::vector<int> sampled_facets;
-  seeds.points.bottomRows(target - seeds.fixed_count) =
-      sample_surface(mesh, sizing.facet_area, face_weight, target - seeds.fixed_count, seed, sampled_facets);
+  seeds.points.topRows(fixed_count) = sizing.features.points;
   seeds.facet.assign(size_t(target), -1);
   // A seed on a feature lies on its own facet, not on a sheet that passes close by.
-  tbb::parallel_for(Eigen::Index(0), seeds.fixed_count, [&](Eigen::Index i) {
+  tbb::parallel_for(Eigen::Index(0), fixed_count, [&](Eigen::Index i) {
     seeds.facet[size_t(i)] = surface.projection(seeds.points.row(i).transpose(), -1).facet;
   });
-  std::copy(sampled_facets.begin(), sampled_facets.end(), seeds.facet.begin() + seeds.fixed_count);
+  const Eigen::Index pool = spread ? std::max(free_count, std::min(kOversampling * free_count, kLargestPool)) : free_count;
+  std::vector<int> sampled_facets;
+  const Points3 sampled = sample_surface(mesh, sizing.facet_area, face_weight, pool, seed, sampled_facets);
+  if (pool == free_count) {
+    seeds.points.bottomRows(free_count) = sampled;
+    std::copy(sampled_facets.begin(), sampled_facets.end(), seeds.facet.begin() + fixed_count);
+  } else {
+    // Random seeds cluster and leave gaps, which the CVT's iterations spread out only slowly (where
+    // the cells are small above all: the camel head's Q mean was 0.923 at 5 Lloyd and 30 L-BFGS
+    // iterations, 0.930 with 35 more Lloyd iterations first); a blue-noise start is 0.929 at once.
+    Points3 candidates(fixed_count + pool, 3);
+    candidates.topRows(fixed_count) = sizing.features.points;
+    candidates.bottomRows(pool) = sampled;
+    Eigen::MatrixXd normals = Eigen::MatrixXd::Zero(candidates.rows(), 3);  // a feature seed crowds both sides
+    Eigen::VectorXd spacing(candidates.rows());
+    tbb::parallel_for(Eigen::Index(0), candidates.rows(), [&](Eigen::Index i) {
+      const int f = i < fixed_count ? seeds.facet[size_t(i)] : sampled_facets[size_t(i - fixed_count)];
+      const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+      if (i >= fixed_count) normals.row(i) = (b - a).cross(c - a).normalized().transpose();
+      const double density =
+          (sizing.density[mesh.F(f, 0)] + sizing.density[mesh.F(f, 1)] + sizing.density[mesh.F(f, 2)]) / 3;
+      spacing[i] = sizing.edge_length / std::sqrt(std::sqrt(density));
+    });
+    const std::vector<int> kept = eliminate_samples(candidates, normals, spacing, fixed_count, target);
+    for (Eigen::Index k = fixed_count; k < target; ++k) {
+      const int i = kept[size_t(k)];
+      seeds.points.row(k) = candidates.row(i);
+      seeds.facet[size_t(k)] = sampled_facets[size_t(i - fixed_count)];
+    }
+  }
   seeds.fixed.assign(size_t(target), 0);
-  std::fill(seeds.fixed.begin(), seeds.fixed.begin() + seeds.fixed_count, 1);
+  std::fill(seeds.fixed.begin(), seeds.fixed.begin() + fixed_count, 1);
   return seeds;
 }
 
@@ -652,7 +686,7 @@ Extracted optimised_dual(const Surface& surface, const Embedding& embedding, con
   sizing = plan_sizing(surface, embedding, options, whole_creases);
   result.feature_vertices = sizing.features.points.rows();
   timer.end("setup");
-  seeds = initial_seeds(surface, sizing, options.seed);
+  seeds = initial_seeds(surface, sizing, options.seed, D == 3);
   RestrictedVoronoiDiagram<D> rvd(typename RestrictedVoronoiDiagram<D>::Points(embedding.points), embedding.F,
                                   embedded_density(embedding, sizing.density));
   timer.end("sampling");

@@ -152,7 +152,10 @@ struct Seeds {
   // of the diagram after the others, each standing for seed lifted_from[k].
   std::vector<int> lifted_from;
 };
-Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed);
+// `spread`: thinned out of kOversampling times as many random points by sample elimination
+// (sample_elimination.h), at the spacing of the density, measured on the surface (so for an
+// embedding that is the surface itself).
+Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed, bool spread);
 
 // Lloyd, then L-BFGS on `energy` (empty: the CVT energy) in the embedding, the free seeds projected
 // back onto the surface after each Lloyd step (and at the end, when `project`); then the free seeds
