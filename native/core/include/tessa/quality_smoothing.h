@@ -20,7 +20,7 @@
 namespace tessa {
 
 struct QualitySmoothingOptions {
-  int iterations = 3;
+  int iterations = 5;
   // A move may not take a triangle around the vertex below this angle, or this Q, where none was
   // below it.
   double min_angle_deg = 30;

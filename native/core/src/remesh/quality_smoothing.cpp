@@ -64,10 +64,10 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
       normal_sum += normals[i];
       for (int k = 0; k < 3; ++k) edge_sum += (corner(f, k, start) - start).norm();
     }
-    if (!(normal_sum.norm() > 0) || !(edge_sum > 0)) return;
+    if (!(normal_sum.norm() > 0) || !(edge_sum > 0)) return false;
     const Eigen::Vector3d n = normal_sum.normalized();
     for (const Eigen::Vector3d& face_normal : normals)
-      if (!(face_normal.dot(n) > cos_max_bend * face_normal.norm())) return;
+      if (!(face_normal.dot(n) > cos_max_bend * face_normal.norm())) return false;
     // The summed and the smallest Q of the ring with v at x; a sum of -1 when a face would tilt too far.
     auto ring_quality = [&](const Eigen::Vector3d& x, double& least) {
       double sum = 0;
@@ -104,19 +104,31 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
     };
     // Each edge at v is counted by both of its faces.
     tangent_compass_search(n, kFirstStep * edge_sum / (2.0 * double(ring.size())), kSearchSteps, best_place, consider);
-    if (best_place != start) {
-      project(v, best_place);  // leaves the vertex's facet hint where it ends up
-      V.row(v) = best_place.transpose();
-    }
+    if (best_place == start) return false;
+    project(v, best_place);  // leaves the vertex's facet hint where it ends up
+    V.row(v) = best_place.transpose();
+    return true;
   };
 
+  // A vertex whose search found no better place, and none of whose neighbours has moved since, would
+  // find none again: each pass searches only around the moves of the one before (on the bunny, 76%
+  // of the vertices moved in the first pass and 10% in the fifth).
+  std::vector<char> active(size_t(V.rows()), 1), moved(size_t(V.rows()), 0);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     for (const std::vector<int>& set : sets) {
       progress.check();
       tbb::parallel_for(size_t(0), set.size(), [&](size_t i) {
-        if (!fixed[size_t(set[i])]) move(set[i]);
+        const int v = set[i];
+        if (!fixed[size_t(v)] && active[size_t(v)]) moved[size_t(v)] = move(v);
       });
     }
+    tbb::parallel_for(Eigen::Index(0), V.rows(), [&](Eigen::Index v) {
+      char near_a_move = moved[size_t(v)];
+      for (const int f : around[size_t(v)])
+        for (int k = 0; k < 3; ++k) near_a_move |= moved[size_t(F(f, k))];
+      active[size_t(v)] = near_a_move;
+    });
+    std::fill(moved.begin(), moved.end(), 0);
     progress.report(double(iteration + 1) / options.iterations);
   }
 }
