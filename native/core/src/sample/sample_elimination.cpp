@@ -13,6 +13,11 @@ namespace {
 
 const double kCosCrowding = std::cos(45.0 * 3.14159265358979323846 / 180.0);
 constexpr Eigen::Index kBlock = 1024;
+// The nearest points looked at around each. About 15 lie within the spacing in a set 4 times as
+// dense as the result, and the farthest of them weigh (1 − d/r)^8, next to nothing: where more than
+// this many crowd a point, the farthest are left out (so they do not count for it, though it counts
+// for them).
+constexpr int kNearest = 32;
 
 struct Crowding {
   int other;
@@ -34,52 +39,50 @@ std::vector<int> eliminate_samples(const Eigen::Matrix<double, Eigen::Dynamic, 3
   }
   const double widest = spacing.maxCoeff();
   const PointIndex<3> index(points);
-  // Who crowds whom, by blocks of points so that the lists come out in the points' order.
+  // Who crowds whom, and how much each point is crowded, by blocks of points in their order.
   const Eigen::Index blocks = (n + kBlock - 1) / kBlock;
-  std::vector<std::vector<Crowding>> block_crowding(static_cast<size_t>(blocks));
-  std::vector<std::vector<size_t>> block_begin(static_cast<size_t>(blocks));
+  std::vector<std::vector<Crowding>> crowding(static_cast<size_t>(blocks));
+  std::vector<uint32_t> begin(size_t(n), 0);  // within the point's block
+  std::vector<double> weight(size_t(n), 0.0);
   tbb::parallel_for(Eigen::Index(0), blocks, [&](Eigen::Index b) {
-    std::vector<std::pair<uint32_t, double>> near;
-    std::vector<Crowding>& crowding = block_crowding[size_t(b)];
+    uint32_t near[kNearest];
+    double squared[kNearest];
+    std::vector<Crowding>& list = crowding[size_t(b)];
     for (Eigen::Index i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-      block_begin[size_t(b)].push_back(crowding.size());
+      begin[size_t(i)] = uint32_t(list.size());
       const double reach = 0.5 * (spacing[i] + widest);
       if (!(reach > 0)) continue;
-      index.within(points.row(i).data(), reach * reach, near);
-      for (const auto& [j, squared] : near) {
+      const int found = index.nearest(points.row(i).data(), kNearest, reach * reach, near, squared);
+      const Eigen::RowVector3d normal = normals.row(i);
+      const double normal_length = normal.norm();
+      for (int k = 0; k < found; ++k) {
+        const uint32_t j = near[k];
         if (j == uint32_t(i)) continue;
         const double r = 0.5 * (spacing[i] + spacing[j]);
-        if (!(squared < r * r) || normals.row(i).dot(normals.row(j)) < kCosCrowding * normals.row(i).norm() * normals.row(j).norm())
+        if (!(squared[k] < r * r) || normal.dot(normals.row(j)) < kCosCrowding * normal_length * normals.row(j).norm())
           continue;
-        double w = 1 - std::sqrt(squared) / r;
+        double w = 1 - std::sqrt(squared[k]) / r;
         w *= w;
         w *= w;
-        crowding.push_back({int(j), w * w});
+        list.push_back({int(j), w * w});
+        weight[size_t(i)] += w * w;
       }
     }
   });
-  std::vector<size_t> begin(size_t(n) + 1);
-  size_t total = 0;
-  for (const auto& block : block_crowding) total += block.size();
-  std::vector<Crowding> crowding;
-  crowding.reserve(total);
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const std::vector<size_t>& starts = block_begin[size_t(b)];
-    for (size_t k = 0; k < starts.size(); ++k) begin[size_t(b * kBlock) + k] = crowding.size() + starts[k];
-    crowding.insert(crowding.end(), block_crowding[size_t(b)].begin(), block_crowding[size_t(b)].end());
-    block_crowding[size_t(b)] = {};
-  }
-  begin[size_t(n)] = crowding.size();
+  auto crowded_by = [&](int i) {
+    const std::vector<Crowding>& list = crowding[size_t(i / kBlock)];
+    const bool last = (i + 1) % kBlock == 0 || i + 1 == n;
+    return std::make_pair(list.begin() + begin[size_t(i)], last ? list.end() : list.begin() + begin[size_t(i) + 1]);
+  };
 
   // A binary max-heap of the free points by weight (ties to the larger index), with each point's
   // place in it, so that a weight that drops moves its point down in place.
-  std::vector<double> weight(size_t(n), 0.0);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (size_t k = begin[size_t(i)]; k < begin[size_t(i) + 1]; ++k) weight[size_t(i)] += crowding[k].weight;
   std::vector<int> heap;
   std::vector<int> place(size_t(n), -1);
   for (Eigen::Index i = fixed; i < n; ++i) heap.push_back(int(i));
-  auto above = [&](int a, int b) { return weight[size_t(a)] > weight[size_t(b)] || (weight[size_t(a)] == weight[size_t(b)] && a > b); };
+  auto above = [&](int a, int b) {
+    return weight[size_t(a)] > weight[size_t(b)] || (weight[size_t(a)] == weight[size_t(b)] && a > b);
+  };
   auto put = [&](size_t at, int i) {
     heap[at] = i;
     place[size_t(i)] = int(at);
@@ -105,11 +108,11 @@ std::vector<int> eliminate_samples(const Eigen::Matrix<double, Eigen::Dynamic, 3
     put(0, heap.back());
     heap.pop_back();
     if (!heap.empty()) sift_down(0);
-    for (size_t k = begin[size_t(i)]; k < begin[size_t(i) + 1]; ++k) {
-      const int j = crowding[k].other;
-      if (removed[size_t(j)] || j < fixed) continue;
-      weight[size_t(j)] -= crowding[k].weight;
-      sift_down(size_t(place[size_t(j)]));
+    const auto [first, last] = crowded_by(i);
+    for (auto c = first; c != last; ++c) {
+      if (removed[size_t(c->other)] || c->other < fixed) continue;
+      weight[size_t(c->other)] -= c->weight;
+      sift_down(size_t(place[size_t(c->other)]));
     }
   }
   for (Eigen::Index i = 0; i < n; ++i)
