@@ -38,10 +38,10 @@ constexpr long long kBubbleVertices = 8;
 constexpr double kBubbleFraction = 0.005;
 // The initial seeds are thinned out of this many times as many random points (Yuksel 2015 finds 3–5
 // enough for blue noise; over seeds 1–8 on the camel head, 3 gave Q mean 0.9285 and 4 0.929), and
-// out of no more than kLargestPool points (100 MB of crowding lists), beyond which the seeds are
-// random.
+// out of no more than kLargestPool points (about 15 crowding pairs of 8 bytes each: 240 MB): fewer
+// than 4 per seed above 500,000 seeds, and random seeds from 2,000,000.
 constexpr Eigen::Index kOversampling = 4;
-constexpr Eigen::Index kLargestPool = 4'000'000;
+constexpr Eigen::Index kLargestPool = 2'000'000;
 
 uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);

@@ -152,7 +152,7 @@ struct Seeds {
   // of the diagram after the others, each standing for seed lifted_from[k].
   std::vector<int> lifted_from;
 };
-// `spread`: thinned out of kOversampling times as many random points by sample elimination
+// `spread`: thinned out of 4 times as many random points by sample elimination
 // (sample_elimination.h), at the spacing of the density, measured on the surface (so for an
 // embedding that is the surface itself).
 Seeds initial_seeds(const Surface& surface, const Sizing& sizing, unsigned seed, bool spread);

@@ -21,7 +21,7 @@ constexpr int kNearest = 32;
 
 struct Crowding {
   int other;
-  double weight;
+  float weight;
 };
 
 }  // namespace
@@ -64,8 +64,9 @@ std::vector<int> eliminate_samples(const Eigen::Matrix<double, Eigen::Dynamic, 3
         double w = 1 - std::sqrt(squared[k]) / r;
         w *= w;
         w *= w;
-        list.push_back({int(j), w * w});
-        weight[size_t(i)] += w * w;
+        const float crowds = float(w * w);
+        list.push_back({int(j), crowds});
+        weight[size_t(i)] += crowds;
       }
     }
   });
