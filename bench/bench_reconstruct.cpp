@@ -5,6 +5,7 @@
 //   bench_reconstruct [--meshes DIR] [--runs N] [--case NAME]...
 //                                                      quality tables (of the named meshes) and the bunny timing
 //   bench_reconstruct --scale N [--mesh NAME]          N points sampled on a mesh: time and peak memory
+//   bench_reconstruct --noise-seeds N [--case NAME]... cocone on noisy samples drawn with seeds 1..N
 //
 // Noisy inputs: every vertex moved by Gaussian noise of σ = 0.2% of the bounding-box diagonal, and 5%
 // more points uniform in the bounding box; reconstructed with the default preprocessing. Hausdorff
@@ -141,6 +142,45 @@ void quality_table(const std::string& folder, const std::vector<std::string>& me
   }
 }
 
+// The noisy inputs' figures depend on where the noise and the outliers fall: the default method on
+// the same mesh with noise drawn from seeds 1..seeds, and the spread of its Hausdorff distance.
+void noise_seed_table(const std::string& folder, const std::vector<std::string>& meshes, int seeds) {
+  std::printf("\n### Noisy samples over noise seeds 1-%d (σ 0.2%% of the diagonal, +5%% outliers), cocone, default "
+              "preprocessing\n\n",
+              seeds);
+  std::printf("| mesh | Hausdorff %% per seed | min | mean | max | seeds over 1%% | most boundary loops | genus kept |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& mesh_name : meshes) {
+    const std::string path = folder + "/" + mesh_name;
+    if (!std::filesystem::exists(path)) continue;
+    const Mesh original = read_mesh(path);
+    Progress progress;
+    const QualityReport reference = quality_report(original, nullptr, {}, progress);
+    std::vector<double> distances;
+    std::string per_seed;
+    long long most_loops = 0;
+    int genus_kept = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const ReconstructResult r = reconstruct(noisy(original, unsigned(seed)), ReconstructOptions(), progress);
+      const QualityReport q = quality_report(r.mesh, &original, {}, progress);
+      distances.push_back(*q.hausdorff_pct_diag);
+      char text[16];
+      std::snprintf(text, sizeof text, "%s%.3f", per_seed.empty() ? "" : " ", distances.back());
+      per_seed += text;
+      most_loops = std::max(most_loops, q.boundary_loops);
+      genus_kept += q.genus == reference.genus;
+    }
+    double sum = 0;
+    for (double d : distances) sum += d;
+    std::printf("| %s | %s | %.3f | %.3f | %.3f | %d | %lld | %d of %d |\n", mesh_name.c_str(), per_seed.c_str(),
+                *std::min_element(distances.begin(), distances.end()), sum / double(seeds),
+                *std::max_element(distances.begin(), distances.end()),
+                int(std::count_if(distances.begin(), distances.end(), [](double d) { return d > 1.0; })), most_loops,
+                genus_kept, seeds);
+    std::fflush(stdout);
+  }
+}
+
 void bunny_timing(const std::string& folder, int runs) {
   const std::string path = folder + "/stanford-bunny.obj";
   if (!std::filesystem::exists(path)) return;
@@ -204,7 +244,7 @@ int scale_run(const std::string& folder, const std::string& mesh_name, long long
 int main(int argc, char** argv) {
   std::string folder = TESSA_SHARED_MESHES, mesh = "stanford-bunny.obj", method = "cocone";
   long long scale = 0;
-  int runs = 5;
+  int runs = 5, noise_seeds = 0;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -218,8 +258,12 @@ int main(int argc, char** argv) {
     else if (arg == "--mesh") mesh = value();
     else if (arg == "--method") method = value();
     else if (arg == "--case") cases.push_back(value());
+    else if (arg == "--noise-seeds") noise_seeds = std::stoi(value());
     else {
-      std::fprintf(stderr, "usage: %s [--meshes DIR] [--runs N] [--case NAME]... | --scale N [--mesh NAME] [--method M]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--meshes DIR] [--runs N] [--case NAME]... | --scale N [--mesh NAME] [--method M] | "
+                   "--noise-seeds N [--case NAME]...\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -228,8 +272,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (scale > 0) return scale_run(folder, mesh, scale, method);
-  bunny_timing(folder, runs);
   if (cases.empty()) cases.assign(std::begin(kMeshes), std::end(kMeshes));
+  if (noise_seeds > 0) {
+    noise_seed_table(folder, cases, noise_seeds);
+    return 0;
+  }
+  bunny_timing(folder, runs);
   quality_table(folder, cases, false);
   quality_table(folder, cases, true);
   return 0;
