@@ -481,6 +481,44 @@ TEST(PointSetProcessing, JetSmoothingPullsNoiseTowardsTheSurface) {
   EXPECT_LT(rms(smoothed), 0.5 * rms(P));
 }
 
+TEST(PointSetProcessing, SmoothingMovesPointsAtMostTwiceTheNoise) {
+  // Noisy samples of a thin slab (2 × 2 × 0.1): the quadrics of 16 neighbours straddle its rims and
+  // would pull the rim points inwards, rounding the slab off, by far more than the noise.
+  std::mt19937 random(6);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  const double half_thickness = 0.05;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 6000; ++i) {
+    const double x = unit(random), y = unit(random);
+    points.emplace_back(x, y, i % 2 ? half_thickness : -half_thickness);
+  }
+  for (int i = 0; i < 1600; ++i) {  // the four sides
+    const double t = unit(random), z = half_thickness * unit(random);
+    const int side = i % 4;
+    points.emplace_back(side < 2 ? (side ? 1.0 : -1.0) : t, side < 2 ? t : (side == 2 ? 1.0 : -1.0), z);
+  }
+  PointSet input;
+  input.P.resize(Eigen::Index(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i)
+    input.P.row(Eigen::Index(i)) = points[i].transpose() + Eigen::RowVector3d(noise(random), noise(random), noise(random));
+  PreprocessOptions options;
+  options.outlier_percent = 0;  // row for row
+  options.smooth_neighbors = 16;
+  Progress progress;
+  const PreprocessResult r = preprocess_points(input, options, progress);
+  ASSERT_EQ(r.points.P.rows(), input.P.rows());
+  const double limit = 2.0 * estimate_noise(input.P, 16).absolute;
+  double largest = 0;
+  for (Eigen::Index i = 0; i < input.P.rows(); ++i) largest = std::max(largest, (r.points.P.row(i) - input.P.row(i)).norm());
+  EXPECT_LE(largest, limit * (1 + 1e-9));
+  const Eigen::MatrixXd unbounded = jet_smooth(input.P, 16, progress);
+  double unbounded_largest = 0;
+  for (Eigen::Index i = 0; i < input.P.rows(); ++i)
+    unbounded_largest = std::max(unbounded_largest, (unbounded.row(i) - input.P.row(i)).norm());
+  EXPECT_GT(unbounded_largest, 2 * limit);  // the bound is what holds the rims
+}
+
 TEST(PointSetProcessing, NormalsAreOrientedConsistently) {
   const Eigen::MatrixXd P = sphere_samples(2000, 1.0);
   Progress progress;

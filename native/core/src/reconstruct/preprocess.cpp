@@ -9,6 +9,21 @@ namespace {
 
 // Few neighbours tell noise from curvature on coarse samples: the quadric fits their small patch.
 constexpr int kNoiseNeighbors = 8;
+// Jet smoothing moves a point at most this many noise levels: a longer move is the quadric's misfit
+// where the surface bends within the neighbourhood (rims, creases, thin parts), which rounds the
+// shape off, not noise. On noisy samples of 3holes.off (seeds 1-8), 2 levels keep every result
+// within 0.93% of the original, where unbounded moves cut its rounded rims by up to 1.37%.
+constexpr double kLargestSmoothingMove = 2.0;
+
+// `after` with each row's move from `before` shortened to at most `limit`.
+Eigen::MatrixXd bounded_moves(const Eigen::MatrixXd& before, Eigen::MatrixXd after, double limit) {
+  for (Eigen::Index i = 0; i < after.rows(); ++i) {
+    const Eigen::RowVector3d move = after.row(i) - before.row(i);
+    const double length = move.norm();
+    if (length > limit) after.row(i) = before.row(i) + move * (limit / length);
+  }
+  return after;
+}
 
 }  // namespace
 
@@ -48,21 +63,24 @@ PreprocessResult preprocess_points(const PointSet& input, const PreprocessOption
       report.noise = estimate_noise(points.P, kNoiseNeighbors).relative;
       smooth = report.noise > options.noise_threshold ? options.automatic_smooth_neighbors : 0;
     }
-    Eigen::MatrixXd unsmoothed;
+    Eigen::MatrixXd unsmoothed, smoothed;
     if (smooth > 0 && points.P.rows() > smooth) {
       auto phase = progress.phase(0.25, 0.6);
       reconstruction::ScopedTimer timer(report.seconds, "smoothing");
       unsmoothed = points.P;
-      points.P = jet_smooth(points.P, smooth, progress);
+      smoothed = jet_smooth(points.P, smooth, progress);
+      points.P = bounded_moves(unsmoothed, smoothed,
+                               kLargestSmoothingMove * estimate_noise(unsmoothed, smooth).absolute);
       report.smoothed_with = smooth;
     }
     if (report.smoothed_with > 0 && options.outlier_percent > 0) {
-      // Stray points near the surface betray themselves by how far smoothing pulls them; then the
-      // smoothed surface points hug their neighbours' quadrics, and stray points left stand out.
+      // Stray points near the surface betray themselves by how far smoothing pulls them (before the
+      // moves are bounded); then the smoothed surface points hug their neighbours' quadrics, and
+      // stray points left stand out.
       auto phase = progress.phase(0.6, 0.65);
       reconstruction::ScopedTimer timer(report.seconds, "outliers_after_smoothing");
       const Eigen::Index before = points.P.rows();
-      keep(without_displaced_points(unsmoothed, points.P, smooth, options.outlier_percent, progress));
+      keep(without_displaced_points(unsmoothed, smoothed, smooth, options.outlier_percent, progress));
       keep(without_outliers(points.P, options.outlier_neighbors, options.outlier_ratio, options.outlier_percent,
                             progress));
       report.outliers_removed += before - points.P.rows();
