@@ -508,7 +508,7 @@ TEST(PointSetProcessing, SmoothingMovesPointsAtMostTwiceTheNoise) {
   Progress progress;
   const PreprocessResult r = preprocess_points(input, options, progress);
   ASSERT_EQ(r.points.P.rows(), input.P.rows());
-  const double limit = 2.0 * estimate_noise(input.P, 16).absolute;
+  const double limit = 2.0 * estimate_noise(input.P, 8).absolute;
   double largest = 0;
   for (Eigen::Index i = 0; i < input.P.rows(); ++i) largest = std::max(largest, (r.points.P.row(i) - input.P.row(i)).norm());
   EXPECT_LE(largest, limit * (1 + 1e-9));

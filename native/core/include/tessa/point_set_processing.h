@@ -32,9 +32,9 @@ struct PreprocessOptions {
   int outlier_neighbors = 16;
   double outlier_ratio = 2.0;
   // Jet smoothing (Cazals & Pouget 2003, CGAL::jet_smooth_point_set): each point moves onto the
-  // quadric fitted to its smooth_neighbors nearest points, by at most twice the noise
-  // (estimate_noise over smooth_neighbors, absolute), as a longer move is the quadric's misfit where
-  // the surface bends within the neighbourhood, not noise. -1: only when the point set is noisy
+  // quadric fitted to its smooth_neighbors nearest points, by at most twice the noise (the absolute
+  // estimate_noise over 8 neighbours), as a longer move is the quadric's misfit where the surface
+  // bends within the neighbourhood, not noise. -1: only when the point set is noisy
   // (the relative estimate_noise over 8 neighbours above noise_threshold), with
   // automatic_smooth_neighbors; 0: off. When outliers are removed too, the points that smoothing
   // moved far more than the noise and than their neighbours (without_displaced_points), then those

@@ -1,3 +1,5 @@
+#include <optional>
+
 #include "phase_timer.h"
 #include "point_cloud.h"
 #include "tessa/errors.h"
@@ -9,10 +11,11 @@ namespace {
 
 // Few neighbours tell noise from curvature on coarse samples: the quadric fits their small patch.
 constexpr int kNoiseNeighbors = 8;
-// Jet smoothing moves a point at most this many noise levels: a longer move is the quadric's misfit
-// where the surface bends within the neighbourhood (rims, creases, thin parts), which rounds the
-// shape off, not noise. On noisy samples of 3holes.off (seeds 1-8), 2 levels keep every result
-// within 0.93% of the original, where unbounded moves cut its rounded rims by up to 1.37%.
+// Jet smoothing moves a point at most this many noise levels (over kNoiseNeighbors, which do not
+// count curvature as noise): a longer move is the quadric's misfit where the surface bends within
+// the neighbourhood (rims, creases, thin parts), which rounds the shape off, not noise. On noisy
+// samples of 3holes.off (seeds 1-8), 2 levels keep every result within 0.89% of the original, where
+// unbounded moves cut its rounded rims by up to 1.37%.
 constexpr double kLargestSmoothingMove = 2.0;
 
 // `after` with each row's move from `before` shortened to at most `limit`.
@@ -58,9 +61,11 @@ PreprocessResult preprocess_points(const PointSet& input, const PreprocessOption
       keep(subset);
     }
     int smooth = options.smooth_neighbors;
+    std::optional<NoiseEstimate> noise;
     if (smooth < 0) {
       reconstruction::ScopedTimer timer(report.seconds, "noise");
-      report.noise = estimate_noise(points.P, kNoiseNeighbors).relative;
+      noise = estimate_noise(points.P, kNoiseNeighbors);
+      report.noise = noise->relative;
       smooth = report.noise > options.noise_threshold ? options.automatic_smooth_neighbors : 0;
     }
     Eigen::MatrixXd unsmoothed, smoothed;
@@ -69,8 +74,8 @@ PreprocessResult preprocess_points(const PointSet& input, const PreprocessOption
       reconstruction::ScopedTimer timer(report.seconds, "smoothing");
       unsmoothed = points.P;
       smoothed = jet_smooth(points.P, smooth, progress);
-      points.P = bounded_moves(unsmoothed, smoothed,
-                               kLargestSmoothingMove * estimate_noise(unsmoothed, smooth).absolute);
+      if (!noise) noise = estimate_noise(unsmoothed, kNoiseNeighbors);
+      points.P = bounded_moves(unsmoothed, smoothed, kLargestSmoothingMove * noise->absolute);
       report.smoothed_with = smooth;
     }
     if (report.smoothed_with > 0 && options.outlier_percent > 0) {
