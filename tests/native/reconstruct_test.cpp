@@ -453,6 +453,31 @@ TEST(PointSetProcessing, OutlierRemovalIsCapped) {
   EXPECT_EQ(without_outliers(with_far, 16, 2.0, 5.0, progress).size(), 1100u - 55u);
 }
 
+TEST(PointSetProcessing, CoarselySampledPartIsNotAnOutlier) {
+  // The upper half of a sphere sampled with a spacing 4 times finer than the lower half (as scans
+  // and decimated meshes are): the coarse half is surface, not a sparse cluster. Within about two
+  // coarse spacings of the abrupt seam, the dense half still outnumbers it among the 64 nearest.
+  const Eigen::MatrixXd dense = sphere_samples(8000, 1.0, 3), coarse = sphere_samples(500, 1.0, 4);
+  std::vector<Eigen::RowVector3d> rows;
+  for (Eigen::Index i = 0; i < dense.rows(); ++i)
+    if (dense(i, 2) >= 0) rows.push_back(dense.row(i));
+  const size_t dense_count = rows.size();
+  for (Eigen::Index i = 0; i < coarse.rows(); ++i)
+    if (coarse(i, 2) < -0.05) rows.push_back(coarse.row(i));
+  Eigen::MatrixXd P(Eigen::Index(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i) P.row(Eigen::Index(i)) = rows[i];
+  Progress progress;
+  const std::vector<int> kept = without_outliers(P, 16, 2.0, 10.0, progress);
+  std::vector<uint8_t> is_kept(rows.size(), 0);
+  for (int i : kept) is_kept[size_t(i)] = 1;
+  int away_from_seam = 0, kept_away_from_seam = 0;
+  for (size_t i = dense_count; i < rows.size(); ++i)
+    if (rows[i][2] < -0.45) ++away_from_seam, kept_away_from_seam += is_kept[i];
+  ASSERT_GT(away_from_seam, 100);
+  EXPECT_EQ(kept_away_from_seam, away_from_seam);
+  EXPECT_GE(double(kept.size()), 0.97 * double(rows.size()));
+}
+
 TEST(PointSetProcessing, PointMovedFarMoreThanItsNeighboursIsDisplaced) {
   const Eigen::MatrixXd before = sphere_samples(3000, 1.0);
   // Every point moves by 0.05 (a neighbourhood moving as a whole is kept), the one at 100 by 0.2.

@@ -24,9 +24,11 @@ struct PreprocessOptions {
   double duplicate_tolerance = 1e-9;
   // Statistical outlier removal: with d(p) the mean distance of p to its outlier_neighbors nearest
   // points, p is an outlier when d(p) exceeds outlier_ratio × the median of d over its neighbours
-  // (isolated from a denser surface), or 1.5·outlier_ratio × the median of d over all points (in a
-  // sparse far cluster), or when p lies off its neighbours' least-squares plane by more than three of
-  // their standard deviations and their spacing (a stray point near the surface). At most
+  // (isolated from a denser surface), 1.5·outlier_ratio × the median of d over its 64 nearest points
+  // (sparser than the surface around it; a part of the surface sampled a few times more coarsely
+  // than the rest is kept), or 5·outlier_ratio × the median of d over all points (in a sparse far
+  // cluster), or when p lies off its neighbours' least-squares quadric by more than four of their
+  // standard deviations and a fifth of their spacing (a stray point near the surface). At most
   // outlier_percent % of the points are removed, the most isolated first; 0 turns the step off.
   double outlier_percent = 10;
   int outlier_neighbors = 16;
