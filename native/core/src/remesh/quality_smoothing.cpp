@@ -111,10 +111,10 @@ void quality_smoothing(Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::
   };
 
   // A vertex whose search found no better place, and none of whose neighbours has moved since, would
-  // find none again (but for rounding: a search also moves the vertex's projection hint, so the
-  // meshes differ from searching every vertex in the last digits: bunny Q mean 0.947116 with three
-  // such passes, 0.947120 searching all): each pass searches only around the moves of the one before (on the bunny, 76% of the
-  // vertices moved in the first pass and 10% in the fifth).
+  // find none again, so each pass searches only around the moves of the one before (on the bunny,
+  // 76% of the vertices moved in the first pass and 10% in the fifth). That holds but for rounding:
+  // a search also moves the vertex's projection hint, so the meshes differ from searching every
+  // vertex in the last digits (bunny Q mean 0.947116 with three such passes, 0.947120 searching all).
   std::vector<char> active(size_t(V.rows()), 1), moved(size_t(V.rows()), 0);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     for (const std::vector<int>& set : sets) {
