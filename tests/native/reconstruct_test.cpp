@@ -209,6 +209,39 @@ TEST(Reconstruct, OpenSurfaceKeepsItsBoundary) {
   EXPECT_LT(max_deviation(r.mesh, [](const Eigen::Vector3d& x) { return sphere_distance(x, 1.0); }), 0.01);
 }
 
+TEST(Reconstruct, StrayPointsInOpeningsAreNotJoinedToTheirRims) {
+  // An open tube of radius 1 and length 3 sampled every 0.1, with a stray point (as a scan's outliers
+  // put there) in each opening: at the centre of one, half-way to the rim just outside the other. A
+  // stray point's own spacing is its distance to the rim, so only its neighbours' spacing tells that
+  // the fan joining it to the rim bridges a gap.
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  const double spacing = 0.1, length = 3;
+  const int around = int(std::ceil(2 * kPi / spacing)), rings = int(std::ceil(length / spacing));
+  std::vector<Eigen::Vector3d> points;
+  for (int j = 0; j <= rings; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double u = 2 * kPi * (i + (j % 2) * 0.5 + jitter(random)) / around;
+      const double z = (j + (j > 0 && j < rings ? jitter(random) : 0)) * length / rings;
+      points.emplace_back(std::cos(u), std::sin(u), z);
+    }
+  const std::vector<Eigen::Vector3d> strays{{0, 0, 0}, {0.5, 0, length + 0.05}};
+  Eigen::MatrixXd P(Eigen::Index(points.size() + strays.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) P.row(Eigen::Index(i)) = points[i].transpose();
+  for (size_t i = 0; i < strays.size(); ++i) P.row(Eigen::Index(points.size() + i)) = strays[i].transpose();
+
+  const ReconstructResult r = run(P, exact_points());
+  for (Eigen::Index v = 0; v < r.mesh.V.rows(); ++v)
+    for (const Eigen::Vector3d& stray : strays)
+      EXPECT_GT((r.mesh.V.row(v).transpose() - stray).norm(), 1e-9) << "a stray point is a vertex";
+  const Topology t = mesh_topology(r.mesh.F, r.mesh.V.rows());
+  EXPECT_EQ(t.nonmanifold_edges, 0);
+  EXPECT_EQ(t.nonmanifold_vertices, 0);
+  EXPECT_EQ(t.boundary_loops, 2);
+  EXPECT_EQ(t.components, 1);
+  EXPECT_EQ(r.samples_used, (long long)points.size());
+}
+
 TEST(Reconstruct, HoleClosingMakesASampledGapWatertight) {
   // A sphere with a small hole (a cap of ~3 spacings removed): closed by default, open when
   // holes are not closed.

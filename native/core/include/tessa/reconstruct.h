@@ -45,7 +45,8 @@ struct ReconstructOptions {
   bool prune_ridges = true;
   // Candidate triangles whose longest edge exceeds gap_ratio × the sampling scale at their corners
   // (mean distance to the nearest neighbours) bridge a gap in the sampling and are removed, so that
-  // holes of the scan are seen as holes (0: keep them).
+  // holes of the scan are seen as holes (0: keep them). The scale of a stray sample, all of whose
+  // triangles are that long for their other corners, does not count: its fan is removed.
   double gap_ratio = 2.5;
   // Close holes of the candidate surface with Delaunay triangles (cocone and crust); a hole wider
   // than max_hole_size sampling spacings (mean distances between neighbouring points) stays open

@@ -49,16 +49,41 @@ std::vector<double> sampling_scales(const Tetrahedralization& t, const FacetSet&
 
 long long remove_gap_triangles(const Tetrahedralization& t, const std::vector<double>& scale, FacetSet& candidates,
                                double ratio) {
+  // A candidate triangle's corners and its longest edge.
+  auto triangle = [&](int c, int k, int corner[3]) {
+    double longest = 0;
+    for (int i = 0; i < 3; ++i) corner[i] = t.cells[c][kFacetVertex[k][i]];
+    for (int i = 0; i < 3; ++i)
+      longest = std::max(longest, (t.points[corner[i]] - t.points[corner[(i + 1) % 3]]).norm());
+    return longest;
+  };
+  // A sample is isolated when every candidate triangle at it is too long for the scales of its two
+  // other corners: a stray point inside an opening, whose own scale is the opening's size, would
+  // otherwise keep the fan of triangles that joins it to the rim.
+  const size_t n = t.points.size();
+  std::vector<int> triangles(n, 0), unsupported(n, 0);
+  for (int c = 0; c < t.num_cells(); ++c)
+    for_each_finite_facet(t, c, [&](int k) {
+      if (!candidates.contains(c, k)) return;
+      int corner[3];
+      const double longest = triangle(c, k, corner);
+      for (int i = 0; i < 3; ++i) {
+        ++triangles[size_t(corner[i])];
+        const double others = std::max(scale[corner[(i + 1) % 3]], scale[corner[(i + 2) % 3]]);
+        unsupported[size_t(corner[i])] += longest > ratio * others;
+      }
+    });
+  auto isolated = [&](int v) { return triangles[size_t(v)] > 0 && unsupported[size_t(v)] == triangles[size_t(v)]; };
+
   std::vector<std::pair<int, int>> gaps;
   for (int c = 0; c < t.num_cells(); ++c)
     for_each_finite_facet(t, c, [&](int k) {
       if (!candidates.contains(c, k)) return;
-      double longest = 0, local = 0;
-      for (int i = 0; i < 3; ++i) {
-        const int a = t.cells[c][kFacetVertex[k][i]], b = t.cells[c][kFacetVertex[k][(i + 1) % 3]];
-        longest = std::max(longest, (t.points[a] - t.points[b]).norm());
-        local = std::max(local, scale[a]);
-      }
+      int corner[3];
+      const double longest = triangle(c, k, corner);
+      double local = 0;
+      for (int v : corner)
+        if (!isolated(v)) local = std::max(local, scale[v]);
       if (longest > ratio * local) gaps.emplace_back(c, k);
     });
   for (const auto& [c, k] : gaps) candidates.set(t, c, k, false);
