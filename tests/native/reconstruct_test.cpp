@@ -191,6 +191,39 @@ TEST(Reconstruct, PoissonOnFewPointsIsNeverEmptyHanded) {
   }
 }
 
+TEST(Reconstruct, PoissonRefusesWhatItCannotReconstruct) {
+  ReconstructOptions options;
+  options.method = ReconstructMethod::poisson;
+  // Too few points to estimate normals from (they were read past the end before).
+  test::expect_input_error([&] { run(sphere_samples(12, 1.0), options); }, "needs a normal per point");
+  // Points in one plane, or in one plane once a stray point is removed as an outlier.
+  Eigen::MatrixXd plane(401, 3);
+  for (int i = 0; i < 400; ++i) plane.row(i) << i % 20, i / 20, 0;
+  plane.row(400) << 9.5, 9.5, 3;
+  test::expect_input_error([&] { run(plane.topRows(400), options); }, "coplanar");
+  test::expect_input_error([&] { run(plane, options); }, "coplanar");
+  // A torus whose tube is too thin for the samples to give consistent normals: the mesher refined
+  // spurious sheets for minutes and gigabytes.
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
+  Eigen::MatrixXd torus(1000, 3);
+  for (Eigen::Index i = 0; i < torus.rows(); ++i) {
+    const double u = angle(random), v = angle(random);
+    torus.row(i) << (1 + 0.01 * std::cos(v)) * std::cos(u), (1 + 0.01 * std::cos(v)) * std::sin(u), 0.01 * std::sin(v);
+  }
+  test::expect_input_error([&] { run(torus, exact_points(ReconstructMethod::poisson)); }, "vertices a point");
+}
+
+TEST(Reconstruct, AdvancingFrontWorksAtAnyScale) {
+  // CGAL's Advancing Front has absolute tolerances: it found no surface in a sphere of radius 1e-12.
+  for (const double radius : {1e-12, 1e9}) {
+    const ReconstructResult r = run(sphere_samples(500, radius), exact_points(ReconstructMethod::advancing_front));
+    EXPECT_EQ(r.quality.nonmanifold_edges, 0) << radius;
+    EXPECT_GE(r.samples_used, 0.99 * 500) << radius;
+    EXPECT_LT(max_deviation(r.mesh, [&](const Eigen::Vector3d& x) { return sphere_distance(x, radius); }), 0.02 * radius);
+  }
+}
+
 TEST(Reconstruct, OpenSurfaceKeepsItsBoundary) {
   // A spherical cap of about 100°: the rim must stay a boundary, not be capped over.
   const Eigen::MatrixXd all = sphere_samples(4000, 1.0);

@@ -22,6 +22,9 @@ using PointWithNormal = std::pair<Point, Vector>;
 using Function = CGAL::Poisson_reconstruction_function<Kernel>;
 using Solver = CGAL::Eigen_solver_traits<Eigen::ConjugateGradient<CGAL::Eigen_sparse_symmetric_matrix<double>::EigenType>>;
 
+constexpr int kMaxVerticesPerPoint = 10;
+constexpr double kMaxVerticesFloor = 10000;
+
 // Called before each batch of Delaunay refinement points: the long loop of the implicit function.
 struct CancellableVisitor {
   Progress* progress;
@@ -32,6 +35,7 @@ struct CancellableVisitor {
 
 Mesh poisson(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
              Progress& progress) {
+  if (normals.size() != points.size()) throw InputError("Poisson reconstruction needs one normal per point");
   std::vector<PointWithNormal> input(points.size());
   for (size_t i = 0; i < points.size(); ++i)
     input[i] = {Point(points[i].x(), points[i].y(), points[i].z()), Vector(normals[i].x(), normals[i].y(), normals[i].z())};
@@ -52,22 +56,37 @@ Mesh poisson(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen
   const double radius = std::sqrt(function.bounding_sphere().squared_radius());
   const double sphere_radius = 5.0 * radius;
   const double dichotomy_error = 0.375 * spacing / 1000.0;
+  Triangulation triangulation;
+  Complex complex(triangulation);
+  // Default criteria give fewer vertices than points (0.1-0.4 a point on scans and meshes). Where the
+  // normals are not consistent the implicit function has no closed level set around the points, and
+  // the mesher refines spurious sheets for minutes and gigabytes: past a bound, it is stopped.
+  const double max_vertices = kMaxVerticesPerPoint * double(points.size()) + kMaxVerticesFloor;
   long long calls = 0;
   std::function<double(Point)> value = [&](Point p) {
-    if (++calls % 16384 == 0) progress.check();
+    if (++calls % 16384 == 0) {
+      progress.check();
+      if (double(triangulation.number_of_vertices()) > max_vertices)
+        throw InputError("Poisson reconstruction stopped: its surface grew past " + std::to_string(kMaxVerticesPerPoint) +
+                         " vertices a point (are the normals consistent?)");
+    }
     return function(p);
   };
   CGAL::Implicit_surface_3<Kernel, std::function<double(Point)>> surface(
       value, Kernel::Sphere_3(inner, sphere_radius * sphere_radius), dichotomy_error / sphere_radius);
   CGAL::Surface_mesh_default_criteria_3<Triangulation> criteria(20.0, 30.0 * spacing, 0.375 * spacing);
-  Triangulation triangulation;
-  Complex complex(triangulation);
   // The mesher's initial points come from CGAL's default random generator, seeded with the time;
   // seeded here, they are the same on every run. The mesher's refinement order still follows the
   // memory addresses of its cells (sets of facets keyed by handle), so the mesh can differ between
   // runs: CGAL's Poisson is the one method whose result is not repeatable.
   CGAL::get_default_random() = CGAL::Random(0);
-  CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_with_boundary_tag());
+  try {
+    CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_with_boundary_tag());
+  } catch (const CGAL::Failure_exception&) {
+    // Its refinement asserts on some near-degenerate inputs (a refinement point already inserted).
+    throw InputError("CGAL's Poisson surface mesher failed on these points (a degenerate configuration, such as "
+                     "points on two nearby planes); Cocone or Advancing Front may reconstruct them");
+  }
   // facets_in_complex_2_to_triangle_mesh needs at least one facet (it reads the topmost one).
   if (complex.number_of_facets() == 0)
     throw InputError("Poisson reconstruction produced no surface (are the normals oriented outwards?)");

@@ -14,6 +14,7 @@
 #include "ridge_pruning.h"
 #include "label_repair.h"
 #include "surface_extraction.h"
+#include "tetrahedralization.h"
 #include "undersampling.h"
 #include "tessa/errors.h"
 #include "tessa/parallel.h"
@@ -22,6 +23,19 @@ namespace tessa {
 namespace {
 
 using reconstruction::ScopedTimer;
+
+// The points moved into a frame centred on their bounding box, with a unit diagonal: CGAL's Advancing
+// Front has absolute tolerances, and found no surface in a sphere of radius 1e-12.
+std::vector<Eigen::Vector3d> in_unit_frame(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d lo = points.front(), hi = points.front();
+  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d center = 0.5 * (lo + hi);
+  const double diagonal = (hi - lo).norm();
+  std::vector<Eigen::Vector3d> moved;
+  moved.reserve(points.size());
+  for (const auto& p : points) moved.push_back((p - center) / diagonal);
+  return moved;
+}
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -173,10 +187,10 @@ ReconstructResult reconstruct(const PointSet& input, const ReconstructOptions& o
   return with_threads(options.threads, [&] {
     ReconstructResult result;
     result.method = options.method;
+    PreprocessOptions preprocessing = options.preprocessing;
     {
       auto phase = progress.phase(0.0, 0.25);
       ScopedTimer timer(result.seconds, "preprocessing");
-      PreprocessOptions preprocessing = options.preprocessing;
       if (!options.preprocess) {
         // The triangulations merge exact duplicates anyway; removing them keeps vertex indices plain.
         preprocessing = PreprocessOptions();
@@ -206,11 +220,17 @@ ReconstructResult reconstruct(const PointSet& input, const ReconstructOptions& o
           break;
         case ReconstructMethod::advancing_front: {
           ScopedTimer timer(result.seconds, "advancing_front");
-          result.mesh = reconstruction::advancing_front(points, progress);
+          result.mesh = reconstruction::advancing_front(in_unit_frame(points), progress);
+          result.mesh.V = result.points.P;  // vertex i is point i
           result.samples_used = referenced_vertices(result.mesh);
           break;
         }
         case ReconstructMethod::poisson: {
+          if (result.points.N.rows() != n)
+            throw InputError("Poisson reconstruction needs a normal per point: give normals, or more than " +
+                             std::to_string(preprocessing.normal_neighbors) + " points to estimate them from (" +
+                             std::to_string(n) + " remain)");
+          reconstruction::require_three_dimensions(points);
           ScopedTimer timer(result.seconds, "poisson");
           result.mesh = reconstruction::poisson(points, reconstruction::to_vectors(result.points.N), progress);
           break;

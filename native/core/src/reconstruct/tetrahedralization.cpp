@@ -106,7 +106,29 @@ void build_incidence(Tetrahedralization& t) {
       if (v != kInfinite) t.incident[fill[v]++] = c;
 }
 
+// `dimension`: that of the points' affine hull, below 3.
+[[noreturn]] void throw_flat(int dimension) {
+  static const char* const shapes[] = {"all at one position", "collinear", "coplanar"};
+  throw InputError(std::string("the points are ") + shapes[std::clamp(dimension, 0, 2)] +
+                   ": a surface needs points spanning three dimensions (at least 4 not in one plane)");
+}
+
 }  // namespace
+
+void require_three_dimensions(const std::vector<Eigen::Vector3d>& points) {
+  auto point = [&](size_t i) { return Point(points[i].x(), points[i].y(), points[i].z()); };
+  // The first point, the first other one, the first off their line: any point off their plane spans.
+  size_t second = 0, third = 0;
+  for (size_t i = 1; i < points.size() && !second; ++i)
+    if (point(i) != point(0)) second = i;
+  if (!second) throw_flat(0);
+  for (size_t i = second + 1; i < points.size() && !third; ++i)
+    if (!CGAL::collinear(point(0), point(second), point(i))) third = i;
+  if (!third) throw_flat(1);
+  for (size_t i = third + 1; i < points.size(); ++i)
+    if (!CGAL::coplanar(point(0), point(second), point(third), point(i))) return;
+  throw_flat(2);
+}
 
 Eigen::Vector3d Tetrahedralization::facet_normal(int c, int k) const {
   const Eigen::Vector3d& a = points[cells[c][kFacetVertex[k][0]]];
@@ -170,11 +192,7 @@ Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d
     dimension = dt.dimension();
     if (dimension == 3) flatten(dt, t, progress);
   }
-  if (dimension < 3) {
-    static const char* const shapes[] = {"all at one position", "collinear", "coplanar"};
-    throw InputError(std::string("the points are ") + shapes[std::max(0, dimension)] +
-                     ": a surface needs points spanning three dimensions (at least 4 not in one plane)");
-  }
+  if (dimension < 3) throw_flat(dimension);
 
   // Circumcenters stay within 1000 diagonals: farther ones only say "far along this direction".
   Eigen::Vector3d lo = points[0], hi = points[0];

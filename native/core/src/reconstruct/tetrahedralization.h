@@ -59,6 +59,10 @@ struct Tetrahedralization {
 // `progress` between insertion batches.
 Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d>& points, Progress& progress);
 
+// Throws the InputError of delaunay_tetrahedralization when the points do not span three dimensions
+// (exact predicates), for the methods that triangulate them elsewhere.
+void require_three_dimensions(const std::vector<Eigen::Vector3d>& points);
+
 // Circumcenter of the tetrahedron (a, b, c, d), exact for near-flat ones and clamped to `max_radius`
 // from a (a flat cell's center is at infinity along the normal of its plane).
 Eigen::Vector3d circumcenter(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
