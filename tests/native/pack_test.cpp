@@ -237,6 +237,16 @@ TEST(PackInContainer, RejectsBadInput) {
   Mesh open = unit_cube();
   open.F.conservativeResize(open.F.rows() - 1, 3);
   test::expect_input_error([&] { pack_in_container(open, {test::icosphere(1)}, options, progress); }, "not closed");
+  // Half of its faces flipped (as meshes from modelling often are): the packing searched for minutes.
+  Mesh flipped = scaled(test::icosphere(2), 4.0);
+  for (Eigen::Index f = 0; f < flipped.F.rows() / 2; ++f) std::swap(flipped.F(f, 1), flipped.F(f, 2));
+  test::expect_input_error([&] { pack_in_container(flipped, {test::icosphere(1)}, options, progress); },
+                           "not consistently oriented");
+  Mesh inward = scaled(test::icosphere(2), 4.0);
+  for (Eigen::Index f = 0; f < inward.F.rows(); ++f) std::swap(inward.F(f, 1), inward.F(f, 2));
+  ContainerPackingOptions quick = options;
+  quick.iterations = 5;
+  EXPECT_EQ(pack_in_container(inward, {test::icosphere(1)}, quick, progress).instances.size(), 4u);
   test::expect_input_error([&] { pack_in_container(unit_cube(), {test::unit_square_grid(3)}, options, progress); },
                            "flat");
   options.count = 0;
