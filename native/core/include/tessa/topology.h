@@ -20,6 +20,7 @@ struct Topology {
   long long unreferenced_vertices = 0;
   long long boundary_loops = 0;
   long long components = 0;
+  long long misoriented_edges = 0;    // manifold edges whose two faces use them in the same direction
   // Whether the faces can be oriented consistently across every manifold edge (a Möbius strip or a
   // Klein bottle cannot; faces that are merely flipped can).
   bool orientable = true;

@@ -110,8 +110,9 @@ std::vector<std::vector<int>> walk_boundary_loops(const Eigen::MatrixXi& F, cons
 }
 
 // Whether the faces can be oriented so that each manifold edge is used in opposite directions by
-// its two faces: a breadth-first walk that flips faces as it goes meets no contradiction.
-bool is_orientable(const Eigen::MatrixXi& F, const EdgeTable& table) {
+// its two faces: a breadth-first walk that flips faces as it goes meets no contradiction. Counts
+// the manifold edges whose two faces use them in the same direction into `misoriented`.
+bool is_orientable(const Eigen::MatrixXi& F, const EdgeTable& table, long long& misoriented) {
   // For each face, the faces across its manifold edges (at most three) and whether the two use the
   // edge in the same direction, in flat arrays: a list per face costs more than the rest.
   std::vector<int> neighbour(3 * size_t(F.rows()));
@@ -126,6 +127,7 @@ bool is_orientable(const Eigen::MatrixXi& F, const EdgeTable& table) {
     if (table.group_size(e) != 2) continue;
     const int f = table.entries[table.group_begin[e]].face, g = table.entries[table.group_begin[e] + 1].face;
     const bool same = forward(f, table.key(e)) == forward(g, table.key(e));
+    misoriented += same;
     for (const auto& [from, to] : {std::pair{f, g}, std::pair{g, f}}) {
       const size_t slot = 3 * size_t(from) + neighbours[size_t(from)]++;
       neighbour[slot] = to;
@@ -228,7 +230,7 @@ Topology mesh_topology(const Eigen::MatrixXi& F, long long num_vertices) {
   t.boundary_loops = loops.size();
   for (const auto& loop : loops) ++loops_in[component[loop.front()]];
 
-  t.orientable = is_orientable(F, table);
+  t.orientable = is_orientable(F, table, t.misoriented_edges);
   if (t.nonmanifold_edges == 0 && t.nonmanifold_vertices == 0 && t.orientable) {
     long long genus = 0;
     bool defined = true;

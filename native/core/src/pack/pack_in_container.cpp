@@ -22,7 +22,6 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
-#include <unordered_set>
 
 #include "convex_fit.h"
 #include "hard_particle_compression.h"
@@ -110,18 +109,6 @@ std::vector<Halfspace> hull_planes(const ConvexShape& hull) {
   return planes;
 }
 
-// Edges that two faces run along in the same direction: neighbours that face opposite ways.
-long long edges_between_opposite_faces(const Eigen::MatrixXi& F) {
-  std::unordered_set<uint64_t> directed;
-  long long opposite = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const uint64_t a = uint32_t(F(f, k)), b = uint32_t(F(f, (k + 1) % 3));
-      opposite += !directed.insert(a << 32 | b).second;
-    }
-  return opposite;
-}
-
 Container make_container(const Mesh& mesh, double sample_spacing) {
   validate_mesh(mesh);
   const Topology topology = mesh_topology(mesh.F, mesh.V.rows());
@@ -131,8 +118,9 @@ Container make_container(const Mesh& mesh, double sample_spacing) {
                      " non-manifold edges (fill its holes first)");
   // Its volume and its inside come from the faces' orientation: with some faces flipped, both are
   // wrong, and the packing searched for minutes.
-  if (const long long opposite = edges_between_opposite_faces(mesh.F); opposite > 0)
-    throw InputError("the container's faces are not consistently oriented: " + std::to_string(opposite) +
+  if (topology.misoriented_edges > 0)
+    throw InputError("the container's faces are not consistently oriented: " +
+                     std::to_string(topology.misoriented_edges) +
                      " edges join faces that face opposite ways (recalculate its normals first)");
   const ConvexShape hull = convex_shape(mesh, "the container");
   Container container;

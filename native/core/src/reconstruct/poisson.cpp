@@ -35,7 +35,6 @@ struct CancellableVisitor {
 
 Mesh poisson(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
              Progress& progress) {
-  if (normals.size() != points.size()) throw InputError("Poisson reconstruction needs one normal per point");
   std::vector<PointWithNormal> input(points.size());
   for (size_t i = 0; i < points.size(); ++i)
     input[i] = {Point(points[i].x(), points[i].y(), points[i].z()), Vector(normals[i].x(), normals[i].y(), normals[i].z())};
