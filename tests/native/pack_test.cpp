@@ -338,6 +338,25 @@ TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
   EXPECT_EQ(overlapping_pairs(tiles, result), 0);
 }
 
+// Twenty tetrahedra standing on a corner of their footprint, as tall as they are wide, lean over
+// each other on a sphere of about their size: they shrink together to where none meets another.
+// One after another, the first to shrink gave way to its neighbours at full size, down to nothing
+// under a neighbour's apex, and the common scale with it ("no tile fits on the surface").
+TEST(PackOnSurface, TallCountedTilesShrinkTogether) {
+  const std::vector<Mesh> tiles{
+      test::mesh_of({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})};
+  SurfacePackingOptions options;
+  options.count = 20;
+  Progress progress;
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    options.seed = seed;
+    const PackResult result = pack_on_surface(test::icosphere(2), tiles, options, progress);
+    ASSERT_EQ(result.instances.size(), 20u);
+    EXPECT_GT(result.coverage, 0.3);
+    EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+  }
+}
+
 TEST(PackOnSurface, AlignsTilesWithTheLeastCurvature) {
   // On a cylinder around the Z axis the direction of least curvature is the axis itself.
   const Mesh cylinder = test::grid(48, 24, true, false, [](double u, double v) {

@@ -279,6 +279,10 @@ class SurfacePacker {
   // neighbours leave it, then `sweeps` growth sweeps follow. With `as_many_as_fit` (no count), tiles
   // may take another kind, those below min_scale go, and new tiles are inserted into the holes.
   void compact(std::vector<Tile>& tiles, double min_scale, double max_scale, int sweeps, bool as_many_as_fit) {
+    if (!as_many_as_fit) {
+      const double factor = common_shrink(tiles);
+      for (Tile& tile : tiles) tile.scale *= factor;
+    }
     for (size_t t = 0; t < tiles.size(); ++t) {
       progress_.check();
       const double exact = exact_scale(tiles, t, tiles[t], tiles[t].source, tiles[t].scale, Move{});
@@ -300,6 +304,33 @@ class SurfacePacker {
         if (holes_take_tiles || tiles.size() < before) holes_take_tiles = insert_exact(tiles, min_scale, max_scale) > 0;
       }
     }
+  }
+
+  // The largest factor, at most 1, by which all tiles can shrink together so that each keeps clear of
+  // the others (a bisection). Tiles that share one unit shrink so: one after another, the first
+  // would give way to its neighbours at their full size, down to nothing where a tall neighbour
+  // leans over its centre on a curved surface, and take the common unit down with it.
+  double common_shrink(const std::vector<Tile>& tiles) const {
+    const auto clear_at = [&](double factor) {
+      std::vector<Tile> shrunk(tiles);
+      for (Tile& tile : shrunk) tile.scale *= factor;
+      std::vector<char> clear(tiles.size(), 1);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t t = range.begin(); t < range.end(); ++t) {
+          progress_.check();
+          const Tile& tile = shrunk[t];
+          clear[t] = exact_scale(shrunk, t, tile, tile.source, tile.scale, Move{}) >= tile.scale;
+        }
+      });
+      return std::all_of(clear.begin(), clear.end(), [](char c) { return c != 0; });
+    };
+    if (clear_at(1)) return 1;
+    double low = 0, high = 1;
+    for (int step = 0; step < 30; ++step) {
+      const double mid = 0.5 * (low + high);
+      (clear_at(mid) ? low : high) = mid;
+    }
+    return low;
   }
 
   // Moves tile t where its exact scale among its neighbours is largest, when its checked scale
