@@ -26,6 +26,15 @@ set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
+# CGAL as the engine is compiled with it: its parallel code paths (Delaunay insertion, point-set
+# processing) and its Eigen-based solvers. Code that includes CGAL headers beside libtessa (tests,
+# benchmarks) links this too: compiled otherwise, its copies of CGAL's templates would differ from
+# the engine's, and the link keeps one of each (a test without CGAL_LINKED_WITH_TBB had its
+# Kd_tree destructor free the engine's trees).
+include(CGAL_TBB_support)
+add_library(tessa_cgal INTERFACE)
+target_link_libraries(tessa_cgal INTERFACE CGAL::CGAL CGAL::TBB_support)
+target_compile_definitions(tessa_cgal INTERFACE CGAL_EIGEN3_ENABLED)
 
 add_subdirectory(native/core)
 if(TESSA_BUILD_CLI)

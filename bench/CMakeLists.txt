@@ -6,11 +6,11 @@ target_compile_definitions(bench_reconstruct PRIVATE TESSA_SHARED_MESHES="${PROJ
 
 # Packing: tile coverage on surfaces, density in a cube, against random sequential placement (RESULTS.md).
 add_executable(bench_pack bench_pack.cpp)
-target_link_libraries(bench_pack PRIVATE tessa_core)
+target_link_libraries(bench_pack PRIVATE tessa_core tessa_cgal)
 
 # Isotropic remeshing: Tessa against CGAL at the same vertex counts; bench/remesh.sh adds Blender's voxel remesher.
 add_executable(bench_remesh bench_remesh.cpp)
-target_link_libraries(bench_remesh PRIVATE tessa_core CGAL::CGAL TBB::tbb)
+target_link_libraries(bench_remesh PRIVATE tessa_core tessa_cgal)
 
 # The restricted Voronoi diagram alone: time per RVD and cell moments with 1 and all threads (RESULTS.md).
 add_executable(bench_rvd bench_rvd.cpp)

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 file(GLOB TESSA_NATIVE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(tessa_tests ${TESSA_NATIVE_TESTS} test_support.cpp)
-target_link_libraries(tessa_tests PRIVATE tessa_core GTest::gtest_main)
+target_link_libraries(tessa_tests PRIVATE tessa_core tessa_cgal GTest::gtest_main)
 target_compile_definitions(tessa_tests PRIVATE TESSA_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
 include(GoogleTest)
 gtest_discover_tests(tessa_tests DISCOVERY_TIMEOUT 60)
