@@ -4,6 +4,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
+#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <cmath>
@@ -55,13 +56,14 @@ Mesh scaled(Mesh mesh, double factor) {
   return mesh;
 }
 
-// A flat convex polygon (regular, `corners` corners, circumradius r) extruded to a thin prism.
-Mesh prism(int corners, double r, double height) {
+// A closed prism of the given height over a polygon, its corners counter-clockwise, that a fan
+// from its first corner triangulates (a convex polygon, or one star-shaped about that corner).
+Mesh extruded(const std::vector<Eigen::Vector2d>& polygon, double height) {
+  const int corners = int(polygon.size());
   std::vector<Eigen::Vector3d> V;
   std::vector<std::array<int, 3>> F;
   for (int level = 0; level < 2; ++level)
-    for (int k = 0; k < corners; ++k)
-      V.emplace_back(r * std::cos(2 * M_PI * k / corners), r * std::sin(2 * M_PI * k / corners), level * height);
+    for (const Eigen::Vector2d& p : polygon) V.emplace_back(p.x(), p.y(), level * height);
   for (int k = 1; k + 1 < corners; ++k) {
     F.push_back({0, k + 1, k});
     F.push_back({corners, corners + k, corners + k + 1});
@@ -72,6 +74,13 @@ Mesh prism(int corners, double r, double height) {
     F.push_back({k, corners + j, corners + k});
   }
   return test::mesh_of(V, F);
+}
+
+// A flat regular polygon (`corners` corners, circumradius r) extruded to a thin prism.
+Mesh prism(int corners, double r, double height) {
+  std::vector<Eigen::Vector2d> polygon;
+  for (int k = 0; k < corners; ++k) polygon.emplace_back(r * std::cos(2 * M_PI * k / corners), r * std::sin(2 * M_PI * k / corners));
+  return extruded(polygon, height);
 }
 
 // A flat polygon without thickness (a triangle fan from its first corner), corners given
@@ -191,6 +200,32 @@ void expect_repeatable(const Pack& pack) {
     EXPECT_EQ(a.instances[k].source, b.instances[k].source);
     EXPECT_EQ(a.instances[k].matrix, b.instances[k].matrix);
   }
+}
+
+// An L-shaped container: its convex hull holds the notch, whose walls only the container's own
+// surface bounds. Every object lies inside it, clear of its surface (CGAL's exact tests).
+TEST(PackInContainer, KeepsInsideANonConvexContainer) {
+  const Mesh container = extruded({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1);
+  const std::vector<Mesh> objects{test::icosphere(1), test::mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+                                                                    {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})};
+  ContainerPackingOptions options;
+  options.count = 24;
+  options.iterations = 30;
+  Progress progress;
+  const PackResult result = pack_in_container(container, objects, options, progress);
+  ASSERT_EQ(result.instances.size(), 24u);
+  EXPECT_EQ(overlapping_pairs(objects, result), 0);
+  const SurfaceMesh walls = placed(container, PackInstance{}, 0);
+  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
+  int outside = 0, crossing = 0;
+  for (const PackInstance& instance : result.instances) {
+    const SurfaceMesh object = placed(objects[size_t(instance.source)], instance, 0.01);
+    for (const auto v : object.vertices()) outside += side(object.point(v)) != CGAL::ON_BOUNDED_SIDE;
+    crossing += CGAL::Polygon_mesh_processing::do_intersect(object, walls);
+  }
+  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(crossing, 0);
+  EXPECT_GT(result.coverage, 0.2);
 }
 
 TEST(PackInContainer, IsDeterministic) {

@@ -29,6 +29,7 @@
 #include "lloyd.h"
 #include "random.h"
 #include "solid_shape.h"
+#include "tessa/closest_point.h"
 #include "tessa/errors.h"
 #include "tessa/nearest_neighbors.h"
 #include "tessa/pack.h"
@@ -49,6 +50,11 @@ constexpr double kMaxTurn = 0.2;
 // The partition phase's layout shrinks by this fraction before the compression, so that no two
 // objects touch: each hull then lies strictly inside its convex cell.
 constexpr double kCompressionShrink = 1e-3;
+// A non-convex container's fit adds the surface points an object holds to its obstacles for at most
+// this many rounds, ignoring crossings shallower than the tolerance (times the object's size).
+constexpr int kSurfaceRounds = 32;
+constexpr double kSurfaceTolerance = 1e-3;
+constexpr double kMaxWallSamples = 4e6;
 
 // The container as the fitting sees it: the half-spaces of its convex hull and, when it is not
 // convex, points on its surface that the objects keep clear of, and an inside test.
@@ -64,6 +70,7 @@ struct Container {
   std::unique_ptr<PointIndex<3>> surface_index;
   SurfaceMesh mesh;
   std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side;
+  std::unique_ptr<ClosestPoint> closest;  // on a non-convex container's surface
 
   bool inside(const Eigen::Vector3d& p) const {
     for (const Halfspace& h : walls)
@@ -86,18 +93,10 @@ struct Container {
   Obstacles obstacles_near(const Eigen::Vector3d& p, double radius) const {
     Obstacles near;
     if (convex) return near;
-    std::vector<uint32_t> indices;
-    std::vector<double> squared;
-    for (int k = 32;; k *= 2) {
-      k = int(std::min<Eigen::Index>(k, surface.rows()));
-      indices.resize(size_t(k)), squared.resize(size_t(k));
-      const int found = surface_index->nearest(p.data(), k, indices.data(), squared.data());
-      if (found == surface.rows() || squared[size_t(found - 1)] > radius * radius) {
-        for (int q = 0; q < found && squared[size_t(q)] <= radius * radius; ++q)
-          near.push_back(surface.row(indices[size_t(q)]).transpose());
-        return near;
-      }
-    }
+    std::vector<std::pair<uint32_t, double>> found;
+    surface_index->within(p.data(), radius * radius, found);
+    for (const auto& [index, squared] : found) near.push_back(surface.row(index).transpose());
+    return near;
   }
 };
 
@@ -109,7 +108,11 @@ std::vector<Halfspace> hull_planes(const ConvexShape& hull) {
   return planes;
 }
 
-Container make_container(const Mesh& mesh, double sample_spacing) {
+// The container of a packing with `count` objects (0: as many as fit at full size) of which the
+// smallest has radius `smallest_radius`: the surface of a non-convex one is sampled every quarter of
+// that object's radius at the scale a count of hulls of `mean_hull_volume` would take at a density of
+// 30% (at scale 1 without a count), with at most kMaxWallSamples samples.
+Container make_container(const Mesh& mesh, int count, double smallest_radius, double mean_hull_volume) {
   validate_mesh(mesh);
   const Topology topology = mesh_topology(mesh.F, mesh.V.rows());
   if (topology.boundary_edges > 0 || topology.nonmanifold_edges > 0)
@@ -129,12 +132,19 @@ Container make_container(const Mesh& mesh, double sample_spacing) {
   container.box = Eigen::AlignedBox3d(mesh.V.colwise().minCoeff().transpose(), mesh.V.colwise().maxCoeff().transpose());
   container.convex = hull.volume >= (1 - 1e-6) * hull.hull_volume;
   if (container.convex) return container;
+  double area = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  const double scale = count > 0 ? std::cbrt(0.3 * container.volume / (count * mean_hull_volume)) : 1.0;
+  const double spacing = std::max(0.25 * smallest_radius * scale, std::sqrt(area / kMaxWallSamples));
   std::vector<Eigen::Vector3d> samples;
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) samples.push_back(mesh.V.row(i).transpose());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
     // A triangular grid on the face with steps no longer than the spacing.
-    const int steps = int(std::ceil(std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) / sample_spacing));
+    const int steps = int(std::ceil(std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) / spacing));
     for (int i = 0; i <= steps; ++i)
       for (int j = 0; i + j <= steps; ++j)
         if (steps > 1 && (i + j) > 0 && i < steps && j < steps)
@@ -149,6 +159,7 @@ Container make_container(const Mesh& mesh, double sample_spacing) {
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     container.mesh.add_face(vertices[size_t(mesh.F(f, 0))], vertices[size_t(mesh.F(f, 1))], vertices[size_t(mesh.F(f, 2))]);
   container.side = std::make_unique<CGAL::Side_of_triangle_mesh<Container::SurfaceMesh, Container::Kernel>>(container.mesh);
+  container.closest = std::make_unique<ClosestPoint>(mesh.V, mesh.F);
   return container;
 }
 
@@ -421,13 +432,8 @@ class ContainerPacker {
         cell.push_back({d / length, offset - 0.5 * options_.gap});
         reach = std::sqrt(squared[size_t(q)]);
       }
-      Placement fit;
-      for (int round = 0; round < 4; ++round) {
-        fit = fit_rigid(shape, instance.at, cell, obstacles, options_.gap, max_scale, max_turn);
-        const Obstacles near = container_.obstacles_near(fit.centre, fit.scale * shape.radius + options_.gap);
-        if (near.size() <= obstacles.size()) break;
-        obstacles = near;
-      }
+      Placement fit = fit_rigid(shape, instance.at, cell, obstacles, options_.gap, max_scale, max_turn);
+      if (!container_.convex) fit = clear_of_surface(shape, instance.at, cell, obstacles, fit, max_scale, max_turn);
       // A bisector with an unlisted object j (|c_j − c_i| ≥ reach) lies at least
       // (reach² + w_i − w_max) / (2·reach) from c_i.
       const double guaranteed = found == n ? std::numeric_limits<double>::infinity()
@@ -435,6 +441,73 @@ class ContainerPacker {
       const double extent = (fit.centre - centres.row(i).transpose()).norm() + fit.scale * shape.radius;
       if (k >= n - 1 || extent + options_.gap <= guaranteed) return fit;
     }
+  }
+
+  // A fit in a non-convex container, refitted with the surface points it holds added to its
+  // obstacles until it holds none: its program then has the few dozen rows that bound it, where
+  // the samples within its reach number thousands. When the rounds run out first (a corner creeping
+  // along the surface between the samples), it shrinks about its centre to the largest scale at
+  // which it holds none (a bisection).
+  Placement clear_of_surface(const ConvexShape& shape, const Placement& start, const std::vector<Halfspace>& cell,
+                             Obstacles& obstacles, Placement fit, double max_scale, double max_turn) const {
+    for (int round = 0; round < kSurfaceRounds; ++round) {
+      const Obstacles held = held_surface(shape, fit);
+      if (held.empty()) return fit;
+      obstacles.insert(obstacles.end(), held.begin(), held.end());
+      fit = fit_rigid(shape, start, cell, obstacles, options_.gap, max_scale, max_turn);
+    }
+    if (held_surface(shape, fit).empty()) return fit;
+    double clear = 0, held = fit.scale;
+    for (int step = 0; step < 30; ++step) {
+      Placement trial = fit;
+      trial.scale = 0.5 * (clear + held);
+      (held_surface(shape, trial).empty() ? clear : held) = trial.scale;
+    }
+    fit.scale = clear;
+    return fit;
+  }
+
+  // The points of a non-convex container's surface that the placed shape, grown by the gap, holds:
+  // its samples, and for each corner of the shape outside, where the segment from the centre
+  // crosses the surface (a bisection, on the inside: a point of the shape) with the samples around
+  // it, or for a corner nearer to the surface than the gap, the nearest surface point. Between the
+  // samples a corner can cross the surface; one crossing at a time, it would creep along it. All
+  // the samples near the shape, and the surface point nearest to its centre, when its centre has
+  // left the container.
+  Obstacles held_surface(const ConvexShape& shape, const Placement& at) const {
+    const double reach = at.scale * shape.radius + options_.gap;
+    // The program's solution meets its rows up to its tolerance, and a corner may cross the surface
+    // by less than this between the samples: each round would push it out by a fraction more.
+    const double tolerance = kSurfaceTolerance * reach;
+    Obstacles near = container_.obstacles_near(at.centre, reach);
+    if (!container_.inside(at.centre)) {
+      near.push_back((*container_.closest)(at.centre).point);
+      return near;
+    }
+    Obstacles held;
+    for (const Eigen::Vector3d& q : near) {
+      const Eigen::Vector3d local = at.rotation.transpose() * (q - at.centre);
+      if ((shape.normals.transpose() * local - at.scale * shape.offsets).maxCoeff() < options_.gap - tolerance)
+        held.push_back(q);
+    }
+    for (Eigen::Index j = 0; j < shape.points.cols(); ++j) {
+      const Eigen::Vector3d corner = at.centre + at.scale * (at.rotation * shape.points.col(j));
+      const ClosestPoint::Hit hit = (*container_.closest)(corner);
+      if (!container_.inside(corner) && hit.squared_distance > tolerance * tolerance) {
+        double in = 0, out = 1;
+        for (int step = 0; step < 20; ++step) {
+          const double mid = 0.5 * (in + out);
+          (container_.inside(at.centre + mid * (corner - at.centre)) ? in : out) = mid;
+        }
+        const Eigen::Vector3d crossing = at.centre + in * (corner - at.centre);
+        held.push_back(crossing);
+        for (const Eigen::Vector3d& q : container_.obstacles_near(crossing, 0.25 * at.scale * shape.radius))
+          held.push_back(q);
+      } else if (options_.gap > tolerance && hit.squared_distance < std::pow(options_.gap - tolerance, 2)) {
+        held.push_back(hit.point);
+      }
+    }
+    return held;
   }
 
   double common_scale(const Layout& layout, double target) const {
@@ -622,9 +695,12 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
     }
     shapes.push_back(convex_shape(objects[k], name.c_str()));
   }
-  double smallest = std::numeric_limits<double>::infinity();
-  for (const ConvexShape& s : shapes) smallest = std::min(smallest, s.radius);
-  const Container container = make_container(container_mesh, 0.25 * smallest);
+  double smallest = std::numeric_limits<double>::infinity(), mean_hull_volume = 0;
+  for (const ConvexShape& s : shapes) {
+    smallest = std::min(smallest, s.radius);
+    mean_hull_volume += s.hull_volume / double(shapes.size());
+  }
+  const Container container = make_container(container_mesh, options.count, smallest, mean_hull_volume);
 
   return with_threads(options.threads, [&] {
     std::vector<SolidShape> solids;
@@ -644,8 +720,6 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
       // count n that reaches only a scale s < 1 suggests n·s³ at full size (the same density), which
       // the next trial takes when it lies between the largest count that fits and the smallest that
       // does not; otherwise the search bisects. Each trial compresses, so saving trials saves minutes.
-      double mean_hull_volume = 0;
-      for (const ConvexShape& s : shapes) mean_hull_volume += s.hull_volume / double(shapes.size());
       int fits = 0, fails = std::numeric_limits<int>::max();
       int count = std::max(1, int(0.35 * container.volume / mean_hull_volume));
       for (int run = 0; fails - fits > std::max(1, fits / 50); ++run) {
