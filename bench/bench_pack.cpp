@@ -1,9 +1,10 @@
-// Packing benchmark: tile coverage on surfaces and object density in a cube, against random
+// Packing benchmark: tile coverage on surfaces, object density in a cube, against random
 // sequential placement with rejection on the same inputs (the same count at its largest scale, and
 // as many as fit at Tessa's scale), every layout checked for overlap by CGAL's exact
 // triangle-triangle test of the placed meshes (tiles shrunk by 1% of their size; solids as they
 // are, and tested for nesting too). Blender's rigid-body drop and settle
-// is the other baseline, in bench_pack_blender.py.
+// is the other baseline, in bench_pack_blender.py. Non-convex containers (a torus, spot.obj) are
+// checked for objects crossing their surface.
 //
 // With a gap, every pair's separation (the exact distance between their triangles) is measured.
 //
@@ -11,6 +12,7 @@
 //                                  CASE runs only the cases whose name contains it
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
+#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/squared_distance_3.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -256,6 +258,21 @@ int outside_cube(const std::vector<Mesh>& objects, const std::vector<PackInstanc
   return count;
 }
 
+// Instances that cross a container's surface or lie outside it, each shrunk by 1% of its size
+// about its centre first (at gap 0 objects may touch the surface): CGAL's exact tests. An instance
+// whose mesh does not meet the surface lies wholly on one side of it, as its first vertex does.
+int outside_container(const Mesh& container, const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances) {
+  const SurfaceMesh walls = placed(container, Eigen::Matrix4d::Identity(), 0);
+  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
+  int count = 0;
+  for (const PackInstance& i : instances) {
+    const SurfaceMesh mesh = placed(objects[size_t(i.source)], i.matrix, 0.01);
+    count += CGAL::Polygon_mesh_processing::do_intersect(mesh, walls) ||
+             side(mesh.point(*mesh.vertices().begin())) != CGAL::ON_BOUNDED_SIDE;
+  }
+  return count;
+}
+
 double enclosed_volume(const Mesh& m) {
   double v = 0;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
@@ -375,6 +392,17 @@ void container_case(const char* name, const std::vector<Mesh>& objects, int coun
   std::fflush(stdout);
 }
 
+void non_convex_case(const char* name, const Mesh& container, const std::vector<Mesh>& objects, int count) {
+  if (std::string(name).find(only) == std::string::npos) return;
+  Progress progress;
+  ContainerPackingOptions options;
+  options.count = count;
+  const PackResult result = pack_in_container(container, objects, options, progress);
+  std::printf("| %-36s | %4d | %6.1f%% | %6.1f | %4d | %4d |\n", name, count, 100 * result.coverage, result.seconds,
+              overlaps(objects, result.instances, true), outside_container(container, objects, result.instances));
+  std::fflush(stdout);
+}
+
 // A packing with a gap: the smallest separation found among the pairs, and the pairs closer than
 // the gap less 1% of their size.
 void gap_case(const char* name, const PackResult& result, const std::vector<Mesh>& objects, double gap) {
@@ -436,6 +464,11 @@ int main(int argc, char** argv) {
     mixed.push_back(normalised(read_mesh((meshes / "bunny.off").string()), 1.6));
   }
   container_case(shared ? "mixed: torus, ellipsoid, spot, bunny" : "mixed: torus, ellipsoid", mixed, 60);
+  std::printf("\nContainer packing in non-convex containers (the objects' hulls, no compression); out: objects "
+              "that cross the container's surface or lie outside it, shrunk by 1%%\n\n");
+  std::printf("| %-36s | n    | density | s      | over | out  |\n|---|---|---|---|---|---|\n", "case");
+  non_convex_case("icospheres in a torus", torus(1.0, 0.5), {icosphere(2)}, 40);
+  if (shared) non_convex_case("icospheres in spot.obj", spot, {icosphere(2)}, 60);
   gap_cases(sphere, convex, 0.01);
   getloadavg(load_after, 3);
   std::printf("\nload average (1, 5, 15 min) before: %.1f %.1f %.1f, after: %.1f %.1f %.1f\n", load_before[0],

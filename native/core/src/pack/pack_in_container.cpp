@@ -19,9 +19,11 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 #include "convex_fit.h"
 #include "hard_particle_compression.h"
@@ -446,14 +448,19 @@ class ContainerPacker {
   // A fit in a non-convex container, refitted with the surface points it holds added to its
   // obstacles until it holds none: its program then has the few dozen rows that bound it, where
   // the samples within its reach number thousands. When the rounds run out first (a corner creeping
-  // along the surface between the samples), it shrinks about its centre to the largest scale at
-  // which it holds none (a bisection).
+  // along the surface between the samples), or a round finds only points already listed, it shrinks
+  // about its centre to the largest scale at which it holds none (a bisection).
   Placement clear_of_surface(const ConvexShape& shape, const Placement& start, const std::vector<Halfspace>& cell,
                              Obstacles& obstacles, Placement fit, double max_scale, double max_turn) const {
+    std::set<std::array<double, 3>> listed;
+    for (const Eigen::Vector3d& q : obstacles) listed.insert({q.x(), q.y(), q.z()});
     for (int round = 0; round < kSurfaceRounds; ++round) {
       const Obstacles held = held_surface(shape, fit);
       if (held.empty()) return fit;
-      obstacles.insert(obstacles.end(), held.begin(), held.end());
+      const size_t listed_before = obstacles.size();
+      for (const Eigen::Vector3d& q : held)
+        if (listed.insert({q.x(), q.y(), q.z()}).second) obstacles.push_back(q);
+      if (obstacles.size() == listed_before) break;  // the program keeps them out only up to its tolerance
       fit = fit_rigid(shape, start, cell, obstacles, options_.gap, max_scale, max_turn);
     }
     if (held_surface(shape, fit).empty()) return fit;
@@ -490,7 +497,10 @@ class ContainerPacker {
       if ((shape.normals.transpose() * local - at.scale * shape.offsets).maxCoeff() < options_.gap - tolerance)
         held.push_back(q);
     }
+    // The ball about the centre that reaches no surface holds the corners within it.
+    const double clear = std::sqrt(container_.closest->squared_distance(at.centre)) - options_.gap;
     for (Eigen::Index j = 0; j < shape.points.cols(); ++j) {
+      if (at.scale * shape.points.col(j).norm() < clear) continue;
       const Eigen::Vector3d corner = at.centre + at.scale * (at.rotation * shape.points.col(j));
       const ClosestPoint::Hit hit = (*container_.closest)(corner);
       if (!container_.inside(corner) && hit.squared_distance > tolerance * tolerance) {
