@@ -83,6 +83,11 @@ Mesh prism(int corners, double r, double height) {
   return extruded(polygon, height);
 }
 
+// The tetrahedron on the origin and the three axis points at `size`.
+Mesh corner_tetrahedron(double size) {
+  return test::mesh_of({{0, 0, 0}, {size, 0, 0}, {0, size, 0}, {0, 0, size}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+}
+
 // A flat polygon without thickness (a triangle fan from its first corner), corners given
 // counter-clockwise by their angles in degrees at the radii given.
 Mesh flat_polygon(const std::vector<double>& degrees, const std::vector<double>& radii) {
@@ -206,8 +211,7 @@ void expect_repeatable(const Pack& pack) {
 // surface bounds. Every object lies inside it, clear of its surface (CGAL's exact tests).
 TEST(PackInContainer, KeepsInsideANonConvexContainer) {
   const Mesh container = extruded({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1);
-  const std::vector<Mesh> objects{test::icosphere(1), test::mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
-                                                                    {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})};
+  const std::vector<Mesh> objects{test::icosphere(1), corner_tetrahedron(1)};
   ContainerPackingOptions options;
   options.count = 24;
   options.iterations = 30;
@@ -378,8 +382,7 @@ TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
 // One after another, the first to shrink gave way to its neighbours at full size, down to nothing
 // under a neighbour's apex, and the common scale with it ("no tile fits on the surface").
 TEST(PackOnSurface, TallCountedTilesShrinkTogether) {
-  const std::vector<Mesh> tiles{
-      test::mesh_of({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})};
+  const std::vector<Mesh> tiles{corner_tetrahedron(0.1)};
   SurfacePackingOptions options;
   options.count = 20;
   Progress progress;

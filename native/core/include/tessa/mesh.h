@@ -45,4 +45,7 @@ void validate_points(const PointSet& points);
 // Length of the diagonal of the axis-aligned bounding box of the rows of V (0 for no rows).
 double bounding_box_diagonal(const Eigen::MatrixXd& V);
 
+// The area of the surface, summed in face order.
+double surface_area(const Mesh& mesh);
+
 }  // namespace tessa

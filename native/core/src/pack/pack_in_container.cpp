@@ -134,13 +134,8 @@ Container make_container(const Mesh& mesh, int count, double smallest_radius, do
   container.box = Eigen::AlignedBox3d(mesh.V.colwise().minCoeff().transpose(), mesh.V.colwise().maxCoeff().transpose());
   container.convex = hull.volume >= (1 - 1e-6) * hull.hull_volume;
   if (container.convex) return container;
-  double area = 0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    area += 0.5 * (b - a).cross(c - a).norm();
-  }
   const double scale = count > 0 ? std::cbrt(0.3 * container.volume / (count * mean_hull_volume)) : 1.0;
-  const double spacing = std::max(0.25 * smallest_radius * scale, std::sqrt(area / kMaxWallSamples));
+  const double spacing = std::max(0.25 * smallest_radius * scale, std::sqrt(surface_area(mesh) / kMaxWallSamples));
   std::vector<Eigen::Vector3d> samples;
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) samples.push_back(mesh.V.row(i).transpose());
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
@@ -454,16 +449,16 @@ class ContainerPacker {
                              Obstacles& obstacles, Placement fit, double max_scale, double max_turn) const {
     std::set<std::array<double, 3>> listed;
     for (const Eigen::Vector3d& q : obstacles) listed.insert({q.x(), q.y(), q.z()});
-    for (int round = 0; round < kSurfaceRounds; ++round) {
+    for (int round = 0;; ++round) {
       const Obstacles held = held_surface(shape, fit);
       if (held.empty()) return fit;
+      if (round == kSurfaceRounds) break;
       const size_t listed_before = obstacles.size();
       for (const Eigen::Vector3d& q : held)
         if (listed.insert({q.x(), q.y(), q.z()}).second) obstacles.push_back(q);
       if (obstacles.size() == listed_before) break;  // the program keeps them out only up to its tolerance
       fit = fit_rigid(shape, start, cell, obstacles, options_.gap, max_scale, max_turn);
     }
-    if (held_surface(shape, fit).empty()) return fit;
     double clear = 0, held = fit.scale;
     for (int step = 0; step < 30; ++step) {
       Placement trial = fit;
@@ -502,8 +497,10 @@ class ContainerPacker {
     for (Eigen::Index j = 0; j < shape.points.cols(); ++j) {
       if (at.scale * shape.points.col(j).norm() < clear) continue;
       const Eigen::Vector3d corner = at.centre + at.scale * (at.rotation * shape.points.col(j));
+      const bool outside = !container_.inside(corner);
+      if (!outside && !(options_.gap > tolerance)) continue;
       const ClosestPoint::Hit hit = (*container_.closest)(corner);
-      if (!container_.inside(corner) && hit.squared_distance > tolerance * tolerance) {
+      if (outside && hit.squared_distance > tolerance * tolerance) {
         double in = 0, out = 1;
         for (int step = 0; step < 20; ++step) {
           const double mid = 0.5 * (in + out);
@@ -513,7 +510,7 @@ class ContainerPacker {
         held.push_back(crossing);
         for (const Eigen::Vector3d& q : container_.obstacles_near(crossing, 0.25 * at.scale * shape.radius))
           held.push_back(q);
-      } else if (options_.gap > tolerance && hit.squared_distance < std::pow(options_.gap - tolerance, 2)) {
+      } else if (!outside && hit.squared_distance < std::pow(options_.gap - tolerance, 2)) {
         held.push_back(hit.point);
       }
     }

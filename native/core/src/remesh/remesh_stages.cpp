@@ -50,15 +50,6 @@ uint64_t edge_key(int a, int b) {
 
 }  // namespace
 
-double surface_area(const Mesh& mesh) {
-  double area = 0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    area += 0.5 * (b - a).cross(c - a).norm();
-  }
-  return area;
-}
-
 namespace {
 
 // Per facet, its area in the embedding.

@@ -121,9 +121,6 @@ Embedding positions(const Surface& surface);
 // found at `resolution`.
 FeatureCurves surface_features(const Surface& surface, const RemeshOptions& options, double resolution);
 
-// The area of the surface in 3D, summed in face order.
-double surface_area(const Mesh& mesh);
-
 // Per point of the embedding, the density of its vertex.
 Eigen::VectorXd embedded_density(const Embedding& embedding, const Eigen::VectorXd& density);
 
