@@ -160,6 +160,12 @@ Container make_container(const Mesh& mesh, int count, double smallest_radius, do
   return container;
 }
 
+// An object's cell: the power bisectors with its neighbours, and the container's walls near it.
+struct Cell {
+  std::vector<Halfspace> planes;
+  std::vector<char> has_wall;  // per wall of the container
+};
+
 // One object of the packing: which shape, where, and the largest scale its cell allowed.
 struct Instance {
   int source = 0;
@@ -403,7 +409,7 @@ class ContainerPacker {
   // Fits instance i into its power cell, adding bisectors of farther objects until those it lists
   // guarantee that no other object's bisector can reach the fitted object.
   Placement fit_in_cell(const Instance& instance, int i, const Points& centres, const Eigen::VectorXd& weights,
-                        double max_weight, const PointIndex<3>& index, std::vector<Halfspace>& cell) const {
+                        double max_weight, const PointIndex<3>& index, Cell& cell) const {
     const ConvexShape& shape = shapes_[size_t(instance.source)];
     const int n = int(centres.rows());
     const double max_scale = container_.box.sizes().norm() / shape.radius;
@@ -414,9 +420,9 @@ class ContainerPacker {
     for (int k = std::min(kNeighbours, n - 1);; k = std::min(2 * k, n - 1)) {
       indices.resize(size_t(k + 1)), squared.resize(size_t(k + 1));
       const int found = index.nearest(centres.row(i).data(), k + 1, indices.data(), squared.data());
-      cell.clear();
-      for (const Halfspace& wall : container_.walls) cell.push_back({wall.normal, wall.offset - options_.gap});
-      double reach = std::numeric_limits<double>::infinity();
+      cell.planes.clear();
+      cell.has_wall.assign(container_.walls.size(), 0);
+      double reach = std::numeric_limits<double>::infinity(), nearest = reach;
       for (int q = 0; q < found; ++q) {
         const int j = int(indices[size_t(q)]);
         if (j == i) continue;
@@ -426,17 +432,54 @@ class ContainerPacker {
         // Power bisector |x − c_i|² − w_i = |x − c_j|² − w_j, each side keeping half the gap.
         const double offset = (centres.row(j).squaredNorm() - centres.row(i).squaredNorm() - weights[j] + weights[i]) /
                               (2 * length);
-        cell.push_back({d / length, offset - 0.5 * options_.gap});
+        cell.planes.push_back({d / length, offset - 0.5 * options_.gap});
         reach = std::sqrt(squared[size_t(q)]);
+        nearest = std::min(nearest, length);
       }
-      Placement fit = fit_rigid(shape, instance.at, cell, obstacles, options_.gap, max_scale, max_turn);
-      if (!container_.convex) fit = clear_of_surface(shape, instance.at, cell, obstacles, fit, max_scale, max_turn);
+      // The walls an object of its last scale, grown by half, or as wide as the distance to its
+      // nearest neighbour, would reach; fit_within_walls adds those it then crosses.
+      const double near = std::max(1.5 * instance.at.scale * shape.radius, std::isfinite(nearest) ? nearest : 0.0);
+      for (size_t w = 0; w < container_.walls.size(); ++w) {
+        const Halfspace& wall = container_.walls[w];
+        if (wall.offset - wall.normal.dot(instance.at.centre) <= near + options_.gap) add_wall(cell, w);
+      }
+      const Placement fit = fit_within_walls(shape, instance.at, cell, obstacles, max_scale, max_turn);
       // A bisector with an unlisted object j (|c_j − c_i| ≥ reach) lies at least
       // (reach² + w_i − w_max) / (2·reach) from c_i.
       const double guaranteed = found == n ? std::numeric_limits<double>::infinity()
                                            : (reach * reach + weights[i] - max_weight) / (2 * reach);
       const double extent = (fit.centre - centres.row(i).transpose()).norm() + fit.scale * shape.radius;
       if (k >= n - 1 || extent + options_.gap <= guaranteed) return fit;
+    }
+  }
+
+  void add_wall(Cell& cell, size_t w) const {
+    const Halfspace& wall = container_.walls[w];
+    cell.planes.push_back({wall.normal, wall.offset - options_.gap});
+    cell.has_wall[w] = 1;
+  }
+
+  // fit_rigid (with the surface kept clear when the container is not convex) in the cell's planes,
+  // refitted with every wall of the container the fit crosses added to them until it crosses none.
+  // A wall far from an object cannot bound it, and a container's hull has hundreds of walls (596 for
+  // spot.obj), where every plane is a row of each linear program and fit_rigid's turn takes up to
+  // four rows a plane.
+  Placement fit_within_walls(const ConvexShape& shape, const Placement& start, Cell& cell, Obstacles& obstacles,
+                             double max_scale, double max_turn) const {
+    const double tolerance = 1e-9 * container_.box.sizes().norm();
+    for (;;) {
+      Placement fit = fit_rigid(shape, start, cell.planes, obstacles, options_.gap, max_scale, max_turn);
+      if (!container_.convex) fit = clear_of_surface(shape, start, cell.planes, obstacles, fit, max_scale, max_turn);
+      bool crossed = false;
+      for (size_t w = 0; w < container_.walls.size(); ++w) {
+        const Halfspace& wall = container_.walls[w];
+        if (cell.has_wall[w] || fit.scale * support(shape, fit.rotation, wall.normal) + wall.normal.dot(fit.centre) <=
+                                    wall.offset - options_.gap + tolerance)
+          continue;
+        add_wall(cell, w);
+        crossed = true;
+      }
+      if (!crossed) return fit;
     }
   }
 
@@ -534,7 +577,8 @@ class ContainerPacker {
   // Swaps the kind of the tightest object with a neighbour's when both then fit larger in the
   // other's cell.
   void swap_tightest(Layout& layout, double target, const PointIndex<3>& index) {
-    if (shapes_.size() < 2 || layout.instances.size() < 2) return;
+    // Cells alone do not keep a non-convex container's surface out.
+    if (shapes_.size() < 2 || layout.instances.size() < 2 || !container_.convex) return;
     const int worst = tightest(layout);
     Instance& a = layout.instances[size_t(worst)];
     uint32_t indices[9];
@@ -543,12 +587,10 @@ class ContainerPacker {
     for (int q = 0; q < found; ++q) {
       Instance& b = layout.instances[indices[q]];
       if (b.source == a.source) continue;
-      const Obstacles none;
-      const Placement a_there = fit_scale(shapes_[size_t(a.source)], b.at, cells_[indices[q]], none, options_.gap,
-                                          a.at.scale * 4);
-      const Placement b_here = fit_scale(shapes_[size_t(b.source)], a.at, cells_[size_t(worst)], none, options_.gap,
-                                         b.at.scale * 4);
-      if (!container_.convex) continue;  // cells alone do not keep a non-convex container's walls
+      Obstacles none;
+      Cell there = cells_[indices[q]], here = cells_[size_t(worst)];
+      const Placement a_there = fit_within_walls(shapes_[size_t(a.source)], b.at, there, none, a.at.scale * 4, 0);
+      const Placement b_here = fit_within_walls(shapes_[size_t(b.source)], a.at, here, none, b.at.scale * 4, 0);
       if (std::min(a_there.scale, b_here.scale) > std::min(a.at.scale, b.at.scale) * (1 + 1e-6)) {
         std::swap(a.source, b.source);
         a.at = b_here;
@@ -580,7 +622,7 @@ class ContainerPacker {
   std::vector<double> inradius_, equivalent_radius_;
   double max_radius_ = 0, mean_radius_ = 0;
   Points grid_;
-  std::vector<std::vector<Halfspace>> cells_;
+  std::vector<Cell> cells_;
   int iterations_ = 0;
 };
 
