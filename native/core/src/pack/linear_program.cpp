@@ -11,25 +11,33 @@ namespace tessa::pack {
 std::optional<Eigen::VectorXd> maximise(const LinearProgram& program) {
   const int rows = int(program.A.rows()), cols = int(program.A.cols());
   glp_term_out(GLP_OFF);  // GLPK's terminal output is per thread, on by default
-  std::unique_ptr<glp_prob, decltype(&glp_delete_prob)> lp(glp_create_prob(), &glp_delete_prob);
-  glp_set_obj_dir(lp.get(), GLP_MAX);
-  glp_add_cols(lp.get(), cols);
-  for (int j = 0; j < cols; ++j) {
-    const double lo = program.lower[j], up = program.upper[j];
-    const bool has_lo = std::isfinite(lo), has_up = std::isfinite(up);
-    const int type = has_lo && has_up ? (lo == up ? GLP_FX : GLP_DB) : has_lo ? GLP_LO : has_up ? GLP_UP : GLP_FR;
-    glp_set_col_bnds(lp.get(), j + 1, type, has_lo ? lo : 0.0, has_up ? up : 0.0);
-    glp_set_obj_coef(lp.get(), j + 1, program.objective[j]);
-  }
-  if (rows > 0) glp_add_rows(lp.get(), rows);
+  // GLPK solves the dual program: minimise b'·y over y ≥ 0 with A'ᵀ·y = objective, where A'·x ≤ b'
+  // is A·x ≤ b with the finite bounds as rows; x is then the duals of its rows. Its basis has one
+  // row per variable of x (4 or 7 for a fit), where the program's own has one per row (hundreds).
   // GLPK's sparse arrays are 1-based, with an unused entry 0.
   std::vector<int> ia(1), ja(1);
-  std::vector<double> ar(1);
-  ia.reserve(size_t(rows) * cols + 1), ja.reserve(size_t(rows) * cols + 1), ar.reserve(size_t(rows) * cols + 1);
+  std::vector<double> ar(1), cost;
+  ia.reserve(size_t(rows) * cols + 2 * cols + 1), ja.reserve(ia.capacity()), ar.reserve(ia.capacity());
   for (int i = 0; i < rows; ++i) {
-    glp_set_row_bnds(lp.get(), i + 1, GLP_UP, 0.0, program.b[i]);
     for (int j = 0; j < cols; ++j)
-      if (program.A(i, j) != 0) ia.push_back(i + 1), ja.push_back(j + 1), ar.push_back(program.A(i, j));
+      if (program.A(i, j) != 0) ia.push_back(j + 1), ja.push_back(int(cost.size()) + 1), ar.push_back(program.A(i, j));
+    cost.push_back(program.b[i]);
+  }
+  auto bound = [&](int j, double sign, double value) {
+    ia.push_back(j + 1), ja.push_back(int(cost.size()) + 1), ar.push_back(sign), cost.push_back(sign * value);
+  };
+  for (int j = 0; j < cols; ++j) {
+    if (std::isfinite(program.upper[j])) bound(j, 1, program.upper[j]);
+    if (std::isfinite(program.lower[j])) bound(j, -1, program.lower[j]);
+  }
+  std::unique_ptr<glp_prob, decltype(&glp_delete_prob)> lp(glp_create_prob(), &glp_delete_prob);
+  glp_set_obj_dir(lp.get(), GLP_MIN);
+  glp_add_rows(lp.get(), cols);
+  for (int j = 0; j < cols; ++j) glp_set_row_bnds(lp.get(), j + 1, GLP_FX, program.objective[j], program.objective[j]);
+  if (!cost.empty()) glp_add_cols(lp.get(), int(cost.size()));
+  for (size_t k = 0; k < cost.size(); ++k) {
+    glp_set_col_bnds(lp.get(), int(k) + 1, GLP_LO, 0.0, 0.0);
+    glp_set_obj_coef(lp.get(), int(k) + 1, cost[k]);
   }
   glp_load_matrix(lp.get(), int(ar.size()) - 1, ia.data(), ja.data(), ar.data());
   glp_smcp parameters;
@@ -37,7 +45,7 @@ std::optional<Eigen::VectorXd> maximise(const LinearProgram& program) {
   parameters.msg_lev = GLP_MSG_OFF;
   // Packing programs are highly degenerate (many supports touch at once), where the simplex can
   // stall: bound its pivots, and on failure try the dual simplex from a fresh basis.
-  parameters.it_lim = 50 * (rows + cols) + 100;
+  parameters.it_lim = 50 * (int(cost.size()) + cols) + 100;
   glp_scale_prob(lp.get(), GLP_SF_AUTO);
   bool solved = glp_simplex(lp.get(), &parameters) == 0 && glp_get_status(lp.get()) == GLP_OPT;
   if (!solved) {
@@ -47,7 +55,7 @@ std::optional<Eigen::VectorXd> maximise(const LinearProgram& program) {
   }
   if (!solved) return std::nullopt;
   Eigen::VectorXd x(cols);
-  for (int j = 0; j < cols; ++j) x[j] = glp_get_col_prim(lp.get(), j + 1);
+  for (int j = 0; j < cols; ++j) x[j] = glp_get_row_dual(lp.get(), j + 1);
   return x;
 }
 

@@ -1,5 +1,6 @@
-// Small dense linear programs, solved by GLPK's primal simplex: the fitting step of packing, where
-// an object's translation, rotation and scale are chosen to maximise its scale inside a convex cell.
+// Small dense linear programs, solved by GLPK's simplex on their dual: the fitting step of packing,
+// where an object's translation, rotation and scale are chosen to maximise its scale inside a
+// convex cell (a few variables, hundreds of rows).
 #pragma once
 
 #include <Eigen/Core>
@@ -15,7 +16,7 @@ struct LinearProgram {
   Eigen::VectorXd lower, upper;
 };
 
-// The optimal x, or nothing when the program is infeasible or the solver fails. Safe to call from
+// The optimal x, or nothing when the program is infeasible or unbounded or the solver fails. Safe to call from
 // many threads at once (GLPK keeps its state per thread).
 std::optional<Eigen::VectorXd> maximise(const LinearProgram& program);
 
