@@ -3,8 +3,8 @@
 // as many as fit at Tessa's scale), every layout checked for overlap by CGAL's exact
 // triangle-triangle test of the placed meshes (tiles shrunk by 1% of their size; solids as they
 // are, and tested for nesting too). Blender's rigid-body drop and settle
-// is the other baseline, in bench_pack_blender.py. Non-convex containers (a torus, spot.obj) are
-// checked for objects crossing their surface.
+// is the other baseline, in bench_pack_blender.py. Non-convex containers (a torus, spot.obj, two
+// spheres) are checked for objects crossing their surface.
 //
 // With a gap, every pair's separation (the exact distance between their triangles) is measured.
 //
@@ -141,6 +141,17 @@ Mesh torus(double R, double r) {
   return from(V, F);
 }
 
+// Two unit icospheres side by side, 0.4 apart: one container of two parts.
+Mesh two_spheres() {
+  const Mesh one = icosphere(2);
+  Mesh two;
+  two.V.resize(2 * one.V.rows(), 3);
+  two.F.resize(2 * one.F.rows(), 3);
+  two.V << one.V.rowwise() - Eigen::RowVector3d(1.2, 0, 0), one.V.rowwise() + Eigen::RowVector3d(1.2, 0, 0);
+  two.F << one.F, one.F.array() + int(one.V.rows());
+  return two;
+}
+
 Mesh normalised(Mesh m, double size) {
   const Eigen::RowVector3d low = m.V.colwise().minCoeff(), high = m.V.colwise().maxCoeff();
   m.V = ((m.V.rowwise() - 0.5 * (low + high)) * (size / (high - low).maxCoeff())).eval();
@@ -266,7 +277,7 @@ int outside_container(const Mesh& container, const std::vector<Mesh>& objects, c
   const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
   int count = 0;
   for (const PackInstance& i : instances) {
-    const SurfaceMesh mesh = placed(objects[size_t(i.source)], i.matrix, 0.01);
+    const SurfaceMesh mesh = placed(objects[size_t(i.source)], i.matrix, 0);
     count += CGAL::Polygon_mesh_processing::do_intersect(mesh, walls) ||
              side(mesh.point(*mesh.vertices().begin())) != CGAL::ON_BOUNDED_SIDE;
   }
@@ -464,11 +475,13 @@ int main(int argc, char** argv) {
     mixed.push_back(normalised(read_mesh((meshes / "bunny.off").string()), 1.6));
   }
   container_case(shared ? "mixed: torus, ellipsoid, spot, bunny" : "mixed: torus, ellipsoid", mixed, 60);
-  std::printf("\nContainer packing in non-convex containers (the objects' hulls, no compression); out: objects "
-              "that cross the container's surface or lie outside it, shrunk by 1%%\n\n");
+  std::printf("\nContainer packing in non-convex containers; out: objects that cross the container's surface or lie "
+              "outside it, as they are\n\n");
   std::printf("| %-36s | n    | density | s      | over | out  |\n|---|---|---|---|---|---|\n", "case");
   non_convex_case("icospheres in a torus", torus(1.0, 0.5), {icosphere(2)}, 40);
   if (shared) non_convex_case("icospheres in spot.obj", spot, {icosphere(2)}, 60);
+  non_convex_case("tetrahedra in two spheres", two_spheres(), {from({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}},
+                                                                    {{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}})}, 20);
   gap_cases(sphere, convex, 0.01);
   getloadavg(load_after, 3);
   std::printf("\nload average (1, 5, 15 min) before: %.1f %.1f %.1f, after: %.1f %.1f %.1f\n", load_before[0],

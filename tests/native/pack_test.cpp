@@ -207,29 +207,55 @@ void expect_repeatable(const Pack& pack) {
   }
 }
 
+// The number of objects of `result` that reach outside `container` (a vertex outside, or a face
+// meeting its surface), each shrunk by `shrink` (CGAL's exact tests).
+int objects_outside(const Mesh& container, const std::vector<Mesh>& objects, const PackResult& result, double shrink) {
+  const SurfaceMesh walls = placed(container, PackInstance{}, 0);
+  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
+  int outside = 0;
+  for (const PackInstance& instance : result.instances) {
+    const SurfaceMesh object = placed(objects[size_t(instance.source)], instance, shrink);
+    bool out = CGAL::Polygon_mesh_processing::do_intersect(object, walls);
+    for (const auto v : object.vertices()) out = out || side(object.point(v)) != CGAL::ON_BOUNDED_SIDE;
+    outside += out;
+  }
+  return outside;
+}
+
 // An L-shaped container: its convex hull holds the notch, whose walls only the container's own
-// surface bounds. Every object lies inside it, clear of its surface (CGAL's exact tests).
-TEST(PackInContainer, KeepsInsideANonConvexContainer) {
-  const Mesh container = extruded({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1);
-  const std::vector<Mesh> objects{test::icosphere(1), corner_tetrahedron(1)};
+// surface bounds.
+Mesh l_shaped_prism() { return extruded({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1); }
+
+std::vector<Mesh> spheres_and_corner_tetrahedra() { return {test::icosphere(1), corner_tetrahedron(1)}; }
+
+// 24 of spheres_and_corner_tetrahedra in l_shaped_prism, with `compression_sweeps`.
+PackResult pack_in_l_shaped_prism(int compression_sweeps) {
   ContainerPackingOptions options;
   options.count = 24;
   options.iterations = 30;
+  options.compression_sweeps = compression_sweeps;
   Progress progress;
-  const PackResult result = pack_in_container(container, objects, options, progress);
+  return pack_in_container(l_shaped_prism(), spheres_and_corner_tetrahedra(), options, progress);
+}
+
+// The partition phase alone keeps every object's hull inside, clear of the surface by all but a
+// fraction of its size: the surface's edges can reach into a hull between its samples.
+TEST(PackInContainer, KeepsInsideANonConvexContainer) {
+  const PackResult result = pack_in_l_shaped_prism(0);
   ASSERT_EQ(result.instances.size(), 24u);
-  EXPECT_EQ(overlapping_pairs(objects, result), 0);
-  const SurfaceMesh walls = placed(container, PackInstance{}, 0);
-  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
-  int outside = 0, crossing = 0;
-  for (const PackInstance& instance : result.instances) {
-    const SurfaceMesh object = placed(objects[size_t(instance.source)], instance, 0.01);
-    for (const auto v : object.vertices()) outside += side(object.point(v)) != CGAL::ON_BOUNDED_SIDE;
-    crossing += CGAL::Polygon_mesh_processing::do_intersect(object, walls);
-  }
-  EXPECT_EQ(outside, 0);
-  EXPECT_EQ(crossing, 0);
+  EXPECT_EQ(overlapping_pairs(spheres_and_corner_tetrahedra(), result), 0);
+  EXPECT_EQ(objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result, 0.01), 0);
   EXPECT_GT(result.coverage, 0.2);
+}
+
+// The compression tests each object against the container's own surface exactly: the objects
+// end denser than the partition left them, and inside as they are.
+TEST(PackInContainer, CompressesInANonConvexContainer) {
+  const PackResult result = pack_in_l_shaped_prism(1000);
+  ASSERT_EQ(result.instances.size(), 24u);
+  EXPECT_EQ(overlapping_pairs(spheres_and_corner_tetrahedra(), result, 0.0), 0);
+  EXPECT_EQ(objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result, 0.0), 0);
+  EXPECT_GT(result.coverage, 1.1 * pack_in_l_shaped_prism(0).coverage);
 }
 
 TEST(PackInContainer, IsDeterministic) {

@@ -72,8 +72,8 @@ struct ContainerPackingOptions {
   int iterations = 150;   // partition-and-fit iterations
   bool rotate = true;     // free 3D rotation; false keeps the objects' orientation
   // Hard-particle Monte Carlo sweeps on the objects' own shapes after the partition phase, at most
-  // (0: none): lets non-convex objects interlock. Runs when the container is convex and every
-  // object closed.
+  // (0: none): lets non-convex objects interlock. Runs when every object is closed; in a
+  // non-convex container it tests each object against the container's own surface too.
   int compression_sweeps = 8000;
   unsigned seed = 1;
   int threads = 0;        // 0: all cores

@@ -41,27 +41,29 @@ constexpr int kShowEvery = 25;
 class Compressor {
  public:
   Compressor(std::vector<PlacedObject>& objects, const std::vector<SolidShape>& shapes,
-             const std::vector<ConvexShape>& hulls, const std::vector<Halfspace>& walls, const CompressionOptions& options)
-      : objects_(objects), shapes_(shapes), hulls_(hulls), walls_(walls), options_(options) {}
+             const std::vector<ConvexShape>& hulls, const std::vector<Halfspace>& walls, const SolidShape* container,
+             const CompressionOptions& options)
+      : objects_(objects), shapes_(shapes), hulls_(hulls), walls_(walls), container_(container), options_(options) {}
 
-  // Whether object i placed at `at` stays inside the walls and clear of every other object.
+  // Whether object i placed at `at` stays inside the container and clear of every other object.
   bool fits(int i, const Placement& at) const {
     const PlacedObject& object = objects_[size_t(i)];
-    if (!inside_walls(object.source, at)) return false;
+    if (!inside(object.source, at)) return false;
     for (int j = 0; j < int(objects_.size()); ++j)
       if (j != i && conflict(object.source, at, objects_[size_t(j)])) return false;
     return true;
   }
 
-  // Grows every object to `scale`, pushing objects off the walls they would cross and the pairs
-  // that would conflict apart along the line of their centres (each by the growth of their bounding
-  // radii), for a few rounds; keeps the layout and returns whether all then fit.
+  // Grows every object to `scale`, pushing objects off the walls they would cross (and off a
+  // non-convex container's surface, by the growth of their bounding radii) and the pairs that would
+  // conflict apart along the line of their centres (each by the growth of their bounding radii),
+  // for a few rounds; keeps the layout and returns whether all then fit.
   bool grow(double scale) {
     std::vector<PlacedObject> grown(objects_);
     const double growth = scale - objects_.front().at.scale;
     for (PlacedObject& object : grown) {
       object.at.scale = scale;
-      push_inside(object);
+      push_inside(object, growth);
     }
     for (int round = 0; round < kPushRounds; ++round) {
       // Each object's conflicts with the later ones, found in parallel and listed in order.
@@ -75,7 +77,7 @@ class Compressor {
         for (const size_t j : later[i]) pairs.emplace_back(i, j);
       if (pairs.empty()) {
         for (const PlacedObject& object : grown)
-          if (!inside_walls(object.source, object.at)) return false;
+          if (!inside(object.source, object.at)) return false;
         objects_ = std::move(grown);
         blocking_.clear();
         return true;
@@ -88,7 +90,7 @@ class Compressor {
         grown[i].at.centre -= push * d;
         grown[j].at.centre += push * d;
       }
-      for (PlacedObject& object : grown) push_inside(object);
+      for (PlacedObject& object : grown) push_inside(object, growth);
     }
     return false;
   }
@@ -114,22 +116,25 @@ class Compressor {
   }
 
  private:
-  void push_inside(PlacedObject& object) const {
+  void push_inside(PlacedObject& object, double growth) const {
+    const ConvexShape& hull = hulls_[size_t(object.source)];
+    if (container_ && container_->escapes(shapes_[size_t(object.source)], object.at, options_.gap))
+      object.at.centre += growth * hull.radius * container_->inward(object.at.centre);
     for (int pass = 0; pass < kWallPasses; ++pass)
       for (const Halfspace& wall : walls_) {
         const double excess = wall.normal.dot(object.at.centre) +
-                              object.at.scale * support(hulls_[size_t(object.source)], object.at.rotation, wall.normal) -
+                              object.at.scale * support(hull, object.at.rotation, wall.normal) -
                               (wall.offset - options_.gap);
         if (excess > 0) object.at.centre -= excess * wall.normal;
       }
   }
 
-  bool inside_walls(int source, const Placement& at) const {
+  bool inside(int source, const Placement& at) const {
     for (const Halfspace& wall : walls_)
       if (wall.normal.dot(at.centre) + at.scale * support(hulls_[size_t(source)], at.rotation, wall.normal) >
           wall.offset - options_.gap)
         return false;
-    return true;
+    return !container_ || !container_->escapes(shapes_[size_t(source)], at, options_.gap);
   }
 
   bool conflict(int source, const Placement& at, const PlacedObject& other) const {
@@ -143,6 +148,7 @@ class Compressor {
   const std::vector<SolidShape>& shapes_;
   const std::vector<ConvexShape>& hulls_;
   const std::vector<Halfspace>& walls_;
+  const SolidShape* container_;
   const CompressionOptions& options_;
 };
 
@@ -157,13 +163,19 @@ Eigen::Matrix3d small_rotation(Random& random, double turn) {
 
 double compress_packing(std::vector<PlacedObject>& objects, double scale, const std::vector<SolidShape>& shapes,
                         const std::vector<ConvexShape>& hulls, const std::vector<Halfspace>& walls,
-                        const CompressionOptions& options, Progress& progress,
+                        const SolidShape* container, const CompressionOptions& options, Progress& progress,
                         const std::function<void(const std::vector<PlacedObject>&, double)>& show) {
   const int n = int(objects.size());
   if (n == 0 || !(scale < options.target_scale)) return scale;
-  for (PlacedObject& object : objects) object.at.scale = scale;
-  Compressor compressor(objects, shapes, hulls, walls, options);
-  if (!compressor.valid()) return scale;
+  const double given = scale;
+  Compressor compressor(objects, shapes, hulls, walls, container, options);
+  // In a non-convex container the layout may not be valid as given: the partition keeps the
+  // samples of the container's surface out of the hulls, and an edge of the surface can reach into
+  // a hull between them. It shrinks by kShake until it is valid, kShakes times at most.
+  for (int shrinks = 0; !compressor.resize(scale); ++shrinks) {
+    if (shrinks == kShakes) return given;
+    scale *= 1 - kShake;
+  }
   double mean_radius = 0;
   for (const PlacedObject& object : objects) mean_radius += hulls[size_t(object.source)].radius / n;
   Random random(options.seed);

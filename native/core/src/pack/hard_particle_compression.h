@@ -1,7 +1,7 @@
 // Hard-particle Monte Carlo compression of a packing on the objects' own shapes.
 //
 // Starting from a layout without overlap, objects are moved one at a time by small random
-// translations and rotations, each kept only when the object stays inside the walls and conflicts
+// translations and rotations, each kept only when the object stays inside the container and conflicts
 // with no other (SolidShape's exact test), and after every sweep the common scale grows when the
 // layout allows it, objects pushed off the walls and conflicting pairs pushed apart; half the moves
 // go to the objects that blocked the last growth, and a stalled layout is shaken loose by shrinking
@@ -37,12 +37,13 @@ struct PlacedObject {
   Placement at;
 };
 
-// Compresses `objects` (which must not conflict at `scale`) inside the convex container given by
-// `walls`, with shapes[source] for the tests and hulls[source] for the walls. Returns the grown
+// Compresses `objects` (which must not conflict at `scale`) inside the container given by `walls`
+// (its convex hull) and, when it is not convex, by its own surface `container` (nullptr for a
+// convex one), with shapes[source] for the tests and hulls[source] for the walls. Returns the grown
 // common scale; the objects are moved in place. `show` is called now and then with the layout.
 double compress_packing(std::vector<PlacedObject>& objects, double scale, const std::vector<SolidShape>& shapes,
                         const std::vector<ConvexShape>& hulls, const std::vector<Halfspace>& walls,
-                        const CompressionOptions& options, Progress& progress,
+                        const SolidShape* container, const CompressionOptions& options, Progress& progress,
                         const std::function<void(const std::vector<PlacedObject>&, double)>& show);
 
 }  // namespace tessa::pack

@@ -57,6 +57,10 @@ constexpr double kCompressionShrink = 1e-3;
 constexpr int kSurfaceRounds = 32;
 constexpr double kSurfaceTolerance = 1e-3;
 constexpr double kMaxWallSamples = 4e6;
+// The distance grid of a non-convex container's surface for the compression: twice as fine as an
+// object's, as the objects are smaller than the container (60 icospheres in spot.obj: 91 s with 64
+// nodes along its longest side, 58 s with 128).
+constexpr int kContainerGridNodes = 128;
 
 // The container as the fitting sees it: the half-spaces of its convex hull and, when it is not
 // convex, points on its surface that the objects keep clear of, and an inside test.
@@ -73,6 +77,7 @@ struct Container {
   SurfaceMesh mesh;
   std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side;
   std::unique_ptr<ClosestPoint> closest;  // on a non-convex container's surface
+  std::unique_ptr<SolidShape> solid;      // a non-convex container's surface, for the compression
 
   bool inside(const Eigen::Vector3d& p) const {
     for (const Halfspace& h : walls)
@@ -672,7 +677,7 @@ Layout compressed(const Layout& layout, const Container& container, const std::v
     if (options.on_layout) options.on_layout(packing_result(layout_of(shown, scale), shapes, container.volume));
   };
   const double scale = compress_packing(objects, layout.scale * (1 - kCompressionShrink), solids, shapes,
-                                        container.walls, compression, progress, show);
+                                        container.walls, container.solid.get(), compression, progress, show);
   if (!(scale > layout.scale)) return layout;
   show(objects, scale);
   return layout_of(objects, scale);
@@ -749,12 +754,15 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
     smallest = std::min(smallest, s.radius);
     mean_hull_volume += s.hull_volume / double(shapes.size());
   }
-  const Container container = make_container(container_mesh, options.count, smallest, mean_hull_volume);
+  Container container = make_container(container_mesh, options.count, smallest, mean_hull_volume);
 
   return with_threads(options.threads, [&] {
     std::vector<SolidShape> solids;
-    if (options.compression_sweeps > 0 && container.convex && all_closed(objects))
+    if (options.compression_sweeps > 0 && all_closed(objects)) {
       for (size_t k = 0; k < objects.size(); ++k) solids.emplace_back(objects[k], shapes[k].reference);
+      if (!container.convex)
+        container.solid = std::make_unique<SolidShape>(container_mesh, Eigen::Vector3d::Zero(), kContainerGridNodes);
+    }
     Layout best;
     int iterations = 0;
     if (options.count > 0) {

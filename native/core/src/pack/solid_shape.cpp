@@ -28,9 +28,8 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 using Side = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, Tree>;
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
-// Distance-grid nodes along the shape's longest side, and the margin around its bounding box
-// that the grid covers, as a fraction of that side.
-constexpr int kGridNodes = 64;
+// The margin around the shape's bounding box that its distance grid covers, as a fraction of its
+// longest side.
 constexpr double kGridMargin = 0.1;
 // Triangles in a leaf of the sphere tree.
 constexpr int kLeafTriangles = 4;
@@ -89,22 +88,52 @@ struct SolidShape::Data {
     return (*side)(point(p)) == CGAL::ON_BOUNDED_SIDE;
   }
 
-  // Whether the triangle t comes closer than `gap` to the surface or lies inside it.
-  bool triangle_conflicts(const Triangle& t, double gap) const {
+  // Whether the triangle t meets the surface or comes closer to it than `gap`.
+  bool near_surface(const Triangle& t, double gap) const {
     const Kernel::Triangle_3 query = triangle(t);
-    if (gap == 0) {
-      if (tree->do_intersect(query)) return true;
-    } else {
-      Eigen::AlignedBox3d box;
-      for (const Eigen::Vector3d& p : t) box.extend(p);
-      const CGAL::Bbox_3 grown(box.min().x() - gap, box.min().y() - gap, box.min().z() - gap, box.max().x() + gap,
-                               box.max().y() + gap, box.max().z() + gap);
-      std::vector<Primitive::Id> near;
-      tree->all_intersected_primitives(grown, std::back_inserter(near));
-      for (const Primitive::Id face : near)
-        if (CGAL::squared_distance(query, triangle(triangles[face.idx()])) < gap * gap) return true;
+    if (gap == 0) return tree->do_intersect(query);
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : t) box.extend(p);
+    const CGAL::Bbox_3 grown(box.min().x() - gap, box.min().y() - gap, box.min().z() - gap, box.max().x() + gap,
+                             box.max().y() + gap, box.max().z() + gap);
+    std::vector<Primitive::Id> near;
+    tree->all_intersected_primitives(grown, std::back_inserter(near));
+    for (const Primitive::Id face : near)
+      if (CGAL::squared_distance(query, triangle(triangles[face.idx()])) < gap * gap) return true;
+    return false;
+  }
+
+  // Whether any part of this shape, placed by q ↦ scale·R·q + t, is hit. Its sphere tree is walked
+  // from the root: visit(centre, radius) of each placed sphere says to skip it, to stop (a hit) or
+  // to descend, and at a leaf hit(triangle, middle, spread) tests each placed triangle, `spread`
+  // bounding its corners' distance from `middle`.
+  enum class Visit { Skip, Hit, Descend };
+  template <class SphereVisit, class TriangleHit>
+  bool any_placed(const Eigen::Matrix3d& R, double scale, const Eigen::Vector3d& t, SphereVisit visit,
+                  TriangleHit hit) const {
+    const Eigen::Matrix3d M = scale * R;
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+      const SphereNode& node = spheres[size_t(stack.back())];
+      stack.pop_back();
+      const Visit v = visit(Eigen::Vector3d(M * node.centre + t), scale * node.radius);
+      if (v == Visit::Skip) continue;
+      if (v == Visit::Hit) return true;
+      if (node.children[0] >= 0) {
+        stack.push_back(node.children[1]);
+        stack.push_back(node.children[0]);
+        continue;
+      }
+      for (int n = node.first; n < node.first + node.count; ++n) {
+        const Triangle& q = triangles[size_t(order[size_t(n)])];
+        const Triangle placed{M * q[0] + t, M * q[1] + t, M * q[2] + t};
+        const Eigen::Vector3d middle = (placed[0] + placed[1] + placed[2]) / 3;
+        const double spread =
+            std::max({(placed[0] - middle).norm(), (placed[1] - middle).norm(), (placed[2] - middle).norm()});
+        if (hit(placed, middle, spread)) return true;
+      }
     }
-    return inside(t[0]);
+    return false;
   }
 
   int build_spheres(int first, int count) {
@@ -140,7 +169,8 @@ struct SolidShape::Data {
   }
 };
 
-SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference) : data_(std::make_unique<Data>()) {
+SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int grid_nodes)
+    : data_(std::make_unique<Data>()) {
   Data& d = *data_;
   std::vector<SurfaceMesh::Vertex_index> vertices;
   for (Eigen::Index i = 0; i < object.V.rows(); ++i)
@@ -159,7 +189,7 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference) : d
   d.side = std::make_unique<Side>(*d.tree);
 
   const double side = box.sizes().maxCoeff();
-  d.spacing = side * (1 + 2 * kGridMargin) / (kGridNodes - 1);
+  d.spacing = side * (1 + 2 * kGridMargin) / (grid_nodes - 1);
   d.origin = box.min() - Eigen::Vector3d::Constant(kGridMargin * side);
   for (int k = 0; k < 3; ++k) d.nodes[k] = int(std::ceil((box.sizes()[k] + 2 * kGridMargin * side) / d.spacing)) + 1;
   d.distance.resize(size_t(d.nodes.prod()));
@@ -183,40 +213,72 @@ SolidShape::SolidShape(SolidShape&&) noexcept = default;
 bool SolidShape::conflicts(const Placement& a, const SolidShape& other, const Placement& b, double gap) const {
   const Data& self = *data_;
   const Data& them = *other.data_;
-  // The other shape's coordinates in this one's: p = M·q + t, lengths times k.
+  using Visit = Data::Visit;
+  // The other shape's coordinates in this one's: p = k·R·q + t.
   const double k = b.scale / a.scale, local_gap = gap / a.scale;
-  const Eigen::Matrix3d M = k * a.rotation.transpose() * b.rotation;
+  const Eigen::Matrix3d R = a.rotation.transpose() * b.rotation;
   const Eigen::Vector3d t = a.rotation.transpose() * (b.centre - a.centre) / a.scale;
   const double reach = self.spheres.front().radius + self.spheres.front().centre.norm();
-  std::vector<int> stack{0};
-  while (!stack.empty()) {
-    const SphereNode& node = them.spheres[size_t(stack.back())];
-    stack.pop_back();
-    const Eigen::Vector3d centre = M * node.centre + t;
-    const double radius = k * node.radius;
-    if (centre.norm() - radius > reach + local_gap) continue;
-    const auto [lower, upper] = self.bounds(centre);
-    if (lower - radius > local_gap) continue;
-    if (upper + radius < 0) return true;
-    if (node.children[0] >= 0) {
-      stack.push_back(node.children[1]);
-      stack.push_back(node.children[0]);
-      continue;
-    }
-    for (int n = node.first; n < node.first + node.count; ++n) {
-      const Triangle& q = them.triangles[size_t(them.order[size_t(n)])];
-      const Triangle placed{M * q[0] + t, M * q[1] + t, M * q[2] + t};
-      const Eigen::Vector3d middle = (placed[0] + placed[1] + placed[2]) / 3;
-      const double spread = std::max({(placed[0] - middle).norm(), (placed[1] - middle).norm(), (placed[2] - middle).norm()});
-      const auto [low, high] = self.bounds(middle);
-      if (low - spread > local_gap) continue;
-      if (high + spread < 0 || self.triangle_conflicts(placed, local_gap)) return true;
-    }
-  }
+  const bool meet = them.any_placed(
+      R, k, t,
+      [&](const Eigen::Vector3d& centre, double radius) {
+        if (centre.norm() - radius > reach + local_gap) return Visit::Skip;
+        const auto [lower, upper] = self.bounds(centre);
+        if (lower - radius > local_gap) return Visit::Skip;
+        return upper + radius < 0 ? Visit::Hit : Visit::Descend;
+      },
+      [&](const Triangle& placed, const Eigen::Vector3d& middle, double spread) {
+        const auto [low, high] = self.bounds(middle);
+        if (low - spread > local_gap) return false;
+        return high + spread < 0 || self.near_surface(placed, local_gap) || self.inside(placed[0]);
+      });
+  if (meet) return true;
   // No triangle of the other shape comes near this one: either apart, or this one inside it.
   const Eigen::Vector3d corner = self.triangles.front()[0];
   const Eigen::Vector3d there = b.rotation.transpose() * (a.centre + a.scale * a.rotation * corner - b.centre) / b.scale;
   return them.inside(there);
+}
+
+bool SolidShape::escapes(const SolidShape& other, const Placement& b, double gap) const {
+  const Data& self = *data_;
+  using Visit = Data::Visit;
+  return other.data_->any_placed(
+      b.rotation, b.scale, b.centre,
+      [&](const Eigen::Vector3d& centre, double radius) {
+        const auto [lower, upper] = self.bounds(centre);
+        if (upper + radius < -gap) return Visit::Skip;
+        return lower - radius > 0 ? Visit::Hit : Visit::Descend;
+      },
+      [&](const Triangle& placed, const Eigen::Vector3d& middle, double spread) {
+        const auto [low, high] = self.bounds(middle);
+        if (high + spread < -gap) return false;
+        return low - spread > 0 || self.near_surface(placed, gap) || !self.inside(placed[0]);
+      });
+}
+
+Eigen::Vector3d SolidShape::inward(const Eigen::Vector3d& p) const {
+  const Data& d = *data_;
+  // The gradient of the trilinear interpolation of the grid's cell nearest to p, negated.
+  const Eigen::Vector3d cell = (p - d.origin) / d.spacing;
+  Eigen::Vector3i low;
+  Eigen::Vector3d t;
+  for (int k = 0; k < 3; ++k) {
+    low[k] = std::clamp(int(std::floor(cell[k])), 0, d.nodes[k] - 2);
+    t[k] = std::clamp(cell[k] - low[k], 0.0, 1.0);
+  }
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3i offset(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
+    const double f = d.node_distance(low + offset);
+    for (int k = 0; k < 3; ++k) {
+      double weight = offset[k] ? 1.0 : -1.0;
+      for (int other = 0; other < 3; ++other)
+        if (other != k) weight *= offset[other] ? t[other] : 1 - t[other];
+      gradient[k] += weight * f;
+    }
+  }
+  const double length = gradient.norm();
+  return length > 0 ? Eigen::Vector3d(-gradient / length) : Eigen::Vector3d::Zero();
 }
 
 bool all_closed(const std::vector<Mesh>& objects) {

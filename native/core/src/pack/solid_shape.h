@@ -21,14 +21,23 @@ namespace tessa::pack {
 class SolidShape {
  public:
   // `object` must be a closed triangle mesh; its coordinates are taken relative to `reference`
-  // (the point a Placement puts at its centre).
-  SolidShape(const Mesh& object, const Eigen::Vector3d& reference);
+  // (the point a Placement puts at its centre). Its distance grid has `grid_nodes` nodes along its
+  // longest side.
+  SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int grid_nodes = 64);
   ~SolidShape();
   SolidShape(SolidShape&&) noexcept;
 
   // Whether `other` placed at `b` overlaps this shape placed at `a` or comes closer to it than
   // `gap` (touching counts as overlapping).
   bool conflicts(const Placement& a, const SolidShape& other, const Placement& b, double gap) const;
+
+  // Taking this shape as a container, as it stands in its own coordinates: whether `other` placed
+  // at `b` leaves it, by crossing its surface, coming closer to it than `gap`, or lying outside.
+  bool escapes(const SolidShape& other, const Placement& b, double gap) const;
+
+  // The unit direction in which the signed distance to this shape's surface falls fastest at p
+  // (from its distance grid): away from the surface, for a point inside it.
+  Eigen::Vector3d inward(const Eigen::Vector3d& p) const;
 
  private:
   struct Data;
