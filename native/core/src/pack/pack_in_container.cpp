@@ -759,9 +759,9 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
   return with_threads(options.threads, [&] {
     std::vector<SolidShape> solids;
     if (options.compression_sweeps > 0 && all_closed(objects)) {
-      for (size_t k = 0; k < objects.size(); ++k) solids.emplace_back(objects[k], shapes[k].reference);
+      for (size_t k = 0; k < objects.size(); ++k) solids.emplace_back(objects[k], shapes[k].reference, progress);
       if (!container.convex)
-        container.solid = std::make_unique<SolidShape>(container_mesh, Eigen::Vector3d::Zero(), kContainerGridNodes);
+        container.solid = std::make_unique<SolidShape>(container_mesh, Eigen::Vector3d::Zero(), progress, kContainerGridNodes);
     }
     Layout best;
     int iterations = 0;

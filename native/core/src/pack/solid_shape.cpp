@@ -169,7 +169,7 @@ struct SolidShape::Data {
   }
 };
 
-SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int grid_nodes)
+SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, const Progress& progress, int grid_nodes)
     : data_(std::make_unique<Data>()) {
   Data& d = *data_;
   std::vector<SurfaceMesh::Vertex_index> vertices;
@@ -185,7 +185,6 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int
     d.triangles.push_back(t);
   }
   d.tree = std::make_unique<Tree>(faces(d.mesh).first, faces(d.mesh).second, d.mesh);
-  d.tree->accelerate_distance_queries();
   d.side = std::make_unique<Side>(*d.tree);
 
   const double side = box.sizes().maxCoeff();
@@ -193,14 +192,23 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int
   d.origin = box.min() - Eigen::Vector3d::Constant(kGridMargin * side);
   for (int k = 0; k < 3; ++k) d.nodes[k] = int(std::ceil((box.sizes()[k] + 2 * kGridMargin * side) / d.spacing)) + 1;
   d.distance.resize(size_t(d.nodes.prod()));
+  // Each node's closest-point query starts from its neighbour's closest point, at most a spacing
+  // farther than its own: a tight first bound for the tree's walk (a container of 1.5 million
+  // faces has a million nodes).
   tbb::parallel_for(0, d.nodes.z(), [&](int z) {
-    for (int y = 0; y < d.nodes.y(); ++y)
+    Kernel::Point_3 row_hint = point(d.triangles.front()[0]);
+    for (int y = 0; y < d.nodes.y(); ++y) {
+      progress.check();
+      Kernel::Point_3 hint = row_hint;
       for (int x = 0; x < d.nodes.x(); ++x) {
         const Kernel::Point_3 p = point(d.origin + d.spacing * Eigen::Vector3d(x, y, z));
-        const double unsigned_distance = std::sqrt(d.tree->squared_distance(p));
+        hint = d.tree->closest_point(p, hint);
+        if (x == 0) row_hint = hint;
+        const double unsigned_distance = std::sqrt(CGAL::squared_distance(p, hint));
         d.distance[size_t(x + d.nodes.x() * (y + d.nodes.y() * z))] =
             (*d.side)(p) == CGAL::ON_BOUNDED_SIDE ? -unsigned_distance : unsigned_distance;
       }
+    }
   });
   d.order.resize(d.triangles.size());
   std::iota(d.order.begin(), d.order.end(), 0);

@@ -15,6 +15,7 @@
 
 #include "convex_fit.h"
 #include "tessa/mesh.h"
+#include "tessa/progress.h"
 
 namespace tessa::pack {
 
@@ -22,8 +23,8 @@ class SolidShape {
  public:
   // `object` must be a closed triangle mesh; its coordinates are taken relative to `reference`
   // (the point a Placement puts at its centre). Its distance grid has `grid_nodes` nodes along its
-  // longest side.
-  SolidShape(const Mesh& object, const Eigen::Vector3d& reference, int grid_nodes = 64);
+  // longest side; building it checks `progress` for cancellation.
+  SolidShape(const Mesh& object, const Eigen::Vector3d& reference, const Progress& progress, int grid_nodes = 64);
   ~SolidShape();
   SolidShape(SolidShape&&) noexcept;
 
