@@ -61,6 +61,9 @@ constexpr double kMaxWallSamples = 4e6;
 // object's, as the objects are smaller than the container (60 icospheres in spot.obj: 91 s with 64
 // nodes along its longest side, 58 s with 128).
 constexpr int kContainerGridNodes = 128;
+// The share of the progress for building the solids' distance grids: a second or less for most
+// inputs, most of a minute for a container of a million faces.
+constexpr double kSolidsShare = 0.05;
 
 // The container as the fitting sees it: the half-spaces of its convex hull and, when it is not
 // convex, points on its surface that the objects keep clear of, and an inside test.
@@ -758,11 +761,20 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
 
   return with_threads(options.threads, [&] {
     std::vector<SolidShape> solids;
-    if (options.compression_sweeps > 0 && all_closed(objects)) {
-      for (size_t k = 0; k < objects.size(); ++k) solids.emplace_back(objects[k], shapes[k].reference, progress);
-      if (!container.convex)
+    const bool compress = options.compression_sweeps > 0 && all_closed(objects);
+    if (compress) {
+      const auto setup = progress.phase(0, kSolidsShare);
+      const double n = double(objects.size() + (container.convex ? 0 : 1));
+      for (size_t k = 0; k < objects.size(); ++k) {
+        const auto one = progress.phase(double(k) / n, double(k + 1) / n);
+        solids.emplace_back(objects[k], shapes[k].reference, progress);
+      }
+      if (!container.convex) {
+        const auto one = progress.phase((n - 1) / n, 1);
         container.solid = std::make_unique<SolidShape>(container_mesh, Eigen::Vector3d::Zero(), progress, kContainerGridNodes);
+      }
     }
+    const auto packing = progress.phase(compress ? kSolidsShare : 0, 1);
     Layout best;
     int iterations = 0;
     if (options.count > 0) {

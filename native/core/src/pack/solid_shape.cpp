@@ -169,7 +169,7 @@ struct SolidShape::Data {
   }
 };
 
-SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, const Progress& progress, int grid_nodes)
+SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, Progress& progress, int grid_nodes)
     : data_(std::make_unique<Data>()) {
   Data& d = *data_;
   std::vector<SurfaceMesh::Vertex_index> vertices;
@@ -194,22 +194,23 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, con
   d.distance.resize(size_t(d.nodes.prod()));
   // Each node's closest-point query starts from its neighbour's closest point, at most a spacing
   // farther than its own: a tight first bound for the tree's walk (a container of 1.5 million
-  // faces has a million nodes).
-  tbb::parallel_for(0, d.nodes.z(), [&](int z) {
-    Kernel::Point_3 row_hint = point(d.triangles.front()[0]);
-    for (int y = 0; y < d.nodes.y(); ++y) {
+  // faces has a million nodes). A slice of nodes at a time, reporting after each.
+  std::vector<Kernel::Point_3> row_hints(size_t(d.nodes.y()), point(d.triangles.front()[0]));
+  for (int z = 0; z < d.nodes.z(); ++z) {
+    tbb::parallel_for(0, d.nodes.y(), [&](int y) {
       progress.check();
-      Kernel::Point_3 hint = row_hint;
+      Kernel::Point_3 hint = row_hints[size_t(y)];
       for (int x = 0; x < d.nodes.x(); ++x) {
         const Kernel::Point_3 p = point(d.origin + d.spacing * Eigen::Vector3d(x, y, z));
         hint = d.tree->closest_point(p, hint);
-        if (x == 0) row_hint = hint;
+        if (x == 0) row_hints[size_t(y)] = hint;
         const double unsigned_distance = std::sqrt(CGAL::squared_distance(p, hint));
         d.distance[size_t(x + d.nodes.x() * (y + d.nodes.y() * z))] =
             (*d.side)(p) == CGAL::ON_BOUNDED_SIDE ? -unsigned_distance : unsigned_distance;
       }
-    }
-  });
+    });
+    progress.report(double(z + 1) / d.nodes.z());
+  }
   d.order.resize(d.triangles.size());
   std::iota(d.order.begin(), d.order.end(), 0);
   d.build_spheres(0, int(d.triangles.size()));

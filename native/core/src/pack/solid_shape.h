@@ -23,8 +23,8 @@ class SolidShape {
  public:
   // `object` must be a closed triangle mesh; its coordinates are taken relative to `reference`
   // (the point a Placement puts at its centre). Its distance grid has `grid_nodes` nodes along its
-  // longest side; building it checks `progress` for cancellation.
-  SolidShape(const Mesh& object, const Eigen::Vector3d& reference, const Progress& progress, int grid_nodes = 64);
+  // longest side; building it reports to `progress`.
+  SolidShape(const Mesh& object, const Eigen::Vector3d& reference, Progress& progress, int grid_nodes = 64);
   ~SolidShape();
   SolidShape(SolidShape&&) noexcept;
 
