@@ -64,12 +64,18 @@ struct SolidShape::Data {
     return distance[size_t(i.x() + nodes.x() * (i.y() + nodes.y() * i.z()))];
   }
 
-  // Bounds [low, high] on the signed distance at p from the eight nodes of the grid cell nearest
-  // to it, each of which bounds it by its own distance ± |p − node|.
-  std::pair<double, double> bounds(const Eigen::Vector3d& p) const {
+  // The first node of the grid cell nearest to p.
+  Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
     const Eigen::Vector3d cell = (p - origin) / spacing;
     Eigen::Vector3i low;
     for (int k = 0; k < 3; ++k) low[k] = std::clamp(int(std::floor(cell[k])), 0, nodes[k] - 2);
+    return low;
+  }
+
+  // Bounds [low, high] on the signed distance at p from the eight nodes of the grid cell nearest
+  // to it, each of which bounds it by its own distance ± |p − node|.
+  std::pair<double, double> bounds(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3i low = cell_of(p);
     double lower = -std::numeric_limits<double>::infinity(), upper = std::numeric_limits<double>::infinity();
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3i i = low + Eigen::Vector3i(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
@@ -194,11 +200,11 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, Pro
   d.distance.resize(size_t(d.nodes.prod()));
   // Each node's closest-point query starts from its neighbour's closest point, at most a spacing
   // farther than its own: a tight first bound for the tree's walk (a container of 1.5 million
-  // faces has a million nodes). A slice of nodes at a time, reporting after each.
+  // faces has a million nodes). A slice of nodes at a time, reporting (and so checking for
+  // cancellation) after each.
   std::vector<Kernel::Point_3> row_hints(size_t(d.nodes.y()), point(d.triangles.front()[0]));
   for (int z = 0; z < d.nodes.z(); ++z) {
     tbb::parallel_for(0, d.nodes.y(), [&](int y) {
-      progress.check();
       Kernel::Point_3 hint = row_hints[size_t(y)];
       for (int x = 0; x < d.nodes.x(); ++x) {
         const Kernel::Point_3 p = point(d.origin + d.spacing * Eigen::Vector3d(x, y, z));
@@ -268,13 +274,8 @@ bool SolidShape::escapes(const SolidShape& other, const Placement& b, double gap
 Eigen::Vector3d SolidShape::inward(const Eigen::Vector3d& p) const {
   const Data& d = *data_;
   // The gradient of the trilinear interpolation of the grid's cell nearest to p, negated.
-  const Eigen::Vector3d cell = (p - d.origin) / d.spacing;
-  Eigen::Vector3i low;
-  Eigen::Vector3d t;
-  for (int k = 0; k < 3; ++k) {
-    low[k] = std::clamp(int(std::floor(cell[k])), 0, d.nodes[k] - 2);
-    t[k] = std::clamp(cell[k] - low[k], 0.0, 1.0);
-  }
+  const Eigen::Vector3i low = d.cell_of(p);
+  const Eigen::Vector3d t = ((p - d.origin) / d.spacing - low.cast<double>()).cwiseMax(0.0).cwiseMin(1.0);
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3i offset(corner & 1, (corner >> 1) & 1, (corner >> 2) & 1);
