@@ -7,6 +7,7 @@
 // spheres) are checked for objects crossing their surface.
 //
 // With a gap, every pair's separation (the exact distance between their triangles) is measured.
+// On a container of 1.5 million faces, the longest wait between two progress reports.
 //
 //   bench_pack [MESH_DIR [CASE]]   MESH_DIR holds spot.obj and bunny.off (default: ../shared/data/meshes);
 //                                  CASE runs only the cases whose name contains it
@@ -44,6 +45,24 @@ Mesh from(const std::vector<Eigen::Vector3d>& V, const std::vector<std::array<in
   return m;
 }
 
+// Each triangle split into four at its edges' midpoints, each midpoint passed through `place`.
+template <class Place>
+void subdivide(std::vector<Eigen::Vector3d>& V, std::vector<std::array<int, 3>>& F, Place place) {
+  std::map<std::pair<int, int>, int> middle;
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    if (auto it = middle.find(key); it != middle.end()) return it->second;
+    V.push_back(place(V[size_t(a)] + V[size_t(b)]));
+    return middle[key] = int(V.size()) - 1;
+  };
+  std::vector<std::array<int, 3>> G;
+  for (const auto& f : F) {
+    const int a = mid(f[0], f[1]), b = mid(f[1], f[2]), c = mid(f[2], f[0]);
+    G.insert(G.end(), {{f[0], a, c}, {f[1], b, a}, {f[2], c, b}, {a, b, c}});
+  }
+  F = std::move(G);
+}
+
 Mesh icosphere(int subdivisions) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   std::vector<Eigen::Vector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
@@ -52,21 +71,17 @@ Mesh icosphere(int subdivisions) {
                                        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
                                        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
   for (auto& p : V) p.normalize();
-  for (int s = 0; s < subdivisions; ++s) {
-    std::map<std::pair<int, int>, int> middle;
-    auto mid = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      if (auto it = middle.find(key); it != middle.end()) return it->second;
-      V.push_back((V[size_t(a)] + V[size_t(b)]).normalized());
-      return middle[key] = int(V.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> G;
-    for (const auto& f : F) {
-      const int a = mid(f[0], f[1]), b = mid(f[1], f[2]), c = mid(f[2], f[0]);
-      G.insert(G.end(), {{f[0], a, c}, {f[1], b, a}, {f[2], c, b}, {a, b, c}});
-    }
-    F = G;
-  }
+  for (int s = 0; s < subdivisions; ++s) subdivide(V, F, [](const Eigen::Vector3d& sum) { return sum.normalized(); });
+  return from(V, F);
+}
+
+// The mesh with each triangle split into four, `times` times over: the same shape, 4^times as many faces.
+Mesh subdivided(const Mesh& m, int times) {
+  std::vector<Eigen::Vector3d> V;
+  std::vector<std::array<int, 3>> F;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i).transpose());
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) F.push_back({m.F(f, 0), m.F(f, 1), m.F(f, 2)});
+  for (int s = 0; s < times; ++s) subdivide(V, F, [](const Eigen::Vector3d& sum) { return Eigen::Vector3d(0.5 * sum); });
   return from(V, F);
 }
 
@@ -442,6 +457,33 @@ void gap_cases(const Mesh& sphere, const std::vector<Mesh>& tiles, double gap) {
   }
 }
 
+// How long a user waits for each progress report (and for Esc to take effect) when packing a few
+// objects in spot.obj subdivided to 1.5 million faces, two iterations: the container's setup and
+// distance grid dominate.
+void large_container_case(const Mesh& spot) {
+  const char* name = "10 icospheres in spot.obj of 1.5M faces";
+  if (std::string(name).find(only) == std::string::npos) return;
+  const Mesh container = subdivided(spot, 4);
+  std::vector<double> reports;
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress([&](double) {
+    reports.push_back(seconds_since(start));
+    return true;
+  });
+  ContainerPackingOptions options;
+  options.count = 10;
+  options.iterations = 2;
+  Mesh ball = icosphere(2);
+  ball.V *= 0.03 * (container.V.colwise().maxCoeff() - container.V.colwise().minCoeff()).norm();
+  const PackResult result = pack_in_container(container, {ball}, options, progress);
+  double longest = 0, previous = 0;
+  for (const double t : reports) longest = std::max(longest, t - previous), previous = t;
+  longest = std::max(longest, seconds_since(start) - previous);
+  std::printf("| %-40s | %9td | %6.1f | %7zu | %6.2f | %7.2f |\n", name, container.F.rows(), result.seconds,
+              reports.size(), reports.empty() ? 0.0 : reports.front(), longest);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -483,6 +525,11 @@ int main(int argc, char** argv) {
   non_convex_case("tetrahedra in two spheres", two_spheres(), {from({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}},
                                                                     {{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}})}, 20);
   gap_cases(sphere, convex, 0.01);
+  if (shared) {
+    std::printf("\nProgress on a large container: reports received, seconds until the first, longest wait between two\n\n");
+    std::printf("| %-40s | faces     | s      | reports | first  | longest |\n|---|---|---|---|---|---|\n", "case");
+    large_container_case(spot);
+  }
   getloadavg(load_after, 3);
   std::printf("\nload average (1, 5, 15 min) before: %.1f %.1f %.1f, after: %.1f %.1f %.1f\n", load_before[0],
               load_before[1], load_before[2], load_after[0], load_after[1], load_after[2]);

@@ -61,9 +61,10 @@ constexpr double kMaxWallSamples = 4e6;
 // object's, as the objects are smaller than the container (60 icospheres in spot.obj: 91 s with 64
 // nodes along its longest side, 58 s with 128).
 constexpr int kContainerGridNodes = 128;
-// The share of the progress for building the solids' distance grids: a second or less for most
-// inputs, most of a minute for a container of a million faces.
-constexpr double kSolidsShare = 0.05;
+// The shares of the progress that end with the container's setup (its hull, samples and search
+// trees) and with the solids' distance grids: a second or less for most inputs; on a container of
+// 1.5 million faces, 6 s and then most of a minute.
+constexpr double kContainerShare = 0.01, kSolidsShare = 0.05;
 
 // The container as the fitting sees it: the half-spaces of its convex hull and, when it is not
 // convex, points on its surface that the objects keep clear of, and an inside test.
@@ -121,10 +122,13 @@ std::vector<Halfspace> hull_planes(const ConvexShape& hull) {
 // The container of a packing with `count` objects (0: as many as fit at full size) of which the
 // smallest has radius `smallest_radius`: the surface of a non-convex one is sampled every quarter of
 // that object's radius at the scale a count of hulls of `mean_hull_volume` would take at a density of
-// 30% (at scale 1 without a count), with at most kMaxWallSamples samples.
-Container make_container(const Mesh& mesh, int count, double smallest_radius, double mean_hull_volume) {
+// 30% (at scale 1 without a count), with at most kMaxWallSamples samples. Each step can take a
+// second or two on a million faces, and reports (so checks for cancellation) when done.
+Container make_container(const Mesh& mesh, int count, double smallest_radius, double mean_hull_volume,
+                         Progress& progress) {
   validate_mesh(mesh);
   const Topology topology = mesh_topology(mesh.F, mesh.V.rows());
+  progress.report(0.15);
   if (topology.boundary_edges > 0 || topology.nonmanifold_edges > 0)
     throw InputError("the container is not closed: it has " + std::to_string(topology.boundary_edges) +
                      " boundary edges and " + std::to_string(topology.nonmanifold_edges) +
@@ -136,6 +140,7 @@ Container make_container(const Mesh& mesh, int count, double smallest_radius, do
                      std::to_string(topology.misoriented_edges) +
                      " edges join faces that face opposite ways (recalculate its normals first)");
   const ConvexShape hull = convex_shape(mesh, "the container");
+  progress.report(0.35);
   Container container;
   container.volume = hull.volume;
   container.walls = hull_planes(hull);
@@ -158,13 +163,19 @@ Container make_container(const Mesh& mesh, int count, double smallest_radius, do
   container.surface.resize(Eigen::Index(samples.size()), 3);
   for (size_t k = 0; k < samples.size(); ++k) container.surface.row(Eigen::Index(k)) = samples[k].transpose();
   container.surface_index = std::make_unique<PointIndex<3>>(container.surface);
+  progress.report(0.45);
   std::vector<Container::SurfaceMesh::Vertex_index> vertices;
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
     vertices.push_back(container.mesh.add_vertex({mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)}));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
     container.mesh.add_face(vertices[size_t(mesh.F(f, 0))], vertices[size_t(mesh.F(f, 1))], vertices[size_t(mesh.F(f, 2))]);
   container.side = std::make_unique<CGAL::Side_of_triangle_mesh<Container::SurfaceMesh, Container::Kernel>>(container.mesh);
+  // The inside test builds its search tree at its first call: here, not in the first iteration.
+  const Eigen::Vector3d centre = container.box.center();
+  (*container.side)(Container::Kernel::Point_3(centre.x(), centre.y(), centre.z()));
+  progress.report(0.7);
   container.closest = std::make_unique<ClosestPoint>(mesh.V, mesh.F);
+  progress.report(1);
   return container;
 }
 
@@ -757,13 +768,16 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
     smallest = std::min(smallest, s.radius);
     mean_hull_volume += s.hull_volume / double(shapes.size());
   }
-  Container container = make_container(container_mesh, options.count, smallest, mean_hull_volume);
+  Container container = [&] {
+    const auto setup = progress.phase(0, kContainerShare);
+    return make_container(container_mesh, options.count, smallest, mean_hull_volume, progress);
+  }();
 
   return with_threads(options.threads, [&] {
     std::vector<SolidShape> solids;
     const bool compress = options.compression_sweeps > 0 && all_closed(objects);
     if (compress) {
-      const auto setup = progress.phase(0, kSolidsShare);
+      const auto setup = progress.phase(kContainerShare, kSolidsShare);
       const double n = double(objects.size() + (container.convex ? 0 : 1));
       for (size_t k = 0; k < objects.size(); ++k) {
         const auto one = progress.phase(double(k) / n, double(k + 1) / n);
@@ -774,7 +788,7 @@ PackResult pack_in_container(const Mesh& container_mesh, const std::vector<Mesh>
         container.solid = std::make_unique<SolidShape>(container_mesh, Eigen::Vector3d::Zero(), progress, kContainerGridNodes);
       }
     }
-    const auto packing = progress.phase(compress ? kSolidsShare : 0, 1);
+    const auto packing = progress.phase(compress ? kSolidsShare : kContainerShare, 1);
     Layout best;
     int iterations = 0;
     if (options.count > 0) {

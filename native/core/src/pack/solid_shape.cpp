@@ -33,6 +33,9 @@ using Triangle = std::array<Eigen::Vector3d, 3>;
 constexpr double kGridMargin = 0.1;
 // Triangles in a leaf of the sphere tree.
 constexpr int kLeafTriangles = 4;
+// The shares of a shape's build that end with its mesh, its search tree and its distance grid (the
+// sphere tree takes the rest), measured on a container of 1.5 million faces: 1.5, 1.1, 34 and 1.2 s.
+constexpr double kMeshShare = 0.04, kTreeShare = 0.07, kGridShare = 0.97;
 
 Kernel::Point_3 point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 Kernel::Triangle_3 triangle(const Triangle& t) { return {point(t[0]), point(t[1]), point(t[2])}; }
@@ -190,8 +193,13 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, Pro
                     vertices[size_t(object.F(f, 2))]);
     d.triangles.push_back(t);
   }
+  // On a container of a million faces each step before the grid takes a second or two: each
+  // reports, and so checks for cancellation.
+  progress.report(kMeshShare);
   d.tree = std::make_unique<Tree>(faces(d.mesh).first, faces(d.mesh).second, d.mesh);
+  d.tree->build();
   d.side = std::make_unique<Side>(*d.tree);
+  progress.report(kTreeShare);
 
   const double side = box.sizes().maxCoeff();
   d.spacing = side * (1 + 2 * kGridMargin) / (grid_nodes - 1);
@@ -215,11 +223,12 @@ SolidShape::SolidShape(const Mesh& object, const Eigen::Vector3d& reference, Pro
             (*d.side)(p) == CGAL::ON_BOUNDED_SIDE ? -unsigned_distance : unsigned_distance;
       }
     });
-    progress.report(double(z + 1) / d.nodes.z());
+    progress.report(kTreeShare + (kGridShare - kTreeShare) * (z + 1) / d.nodes.z());
   }
   d.order.resize(d.triangles.size());
   std::iota(d.order.begin(), d.order.end(), 0);
   d.build_spheres(0, int(d.triangles.size()));
+  progress.report(1);
 }
 
 SolidShape::~SolidShape() = default;
