@@ -478,6 +478,37 @@ TEST(ReconstructInput, RefusedUpFrontWhenMemoryIsShort) {
   EXPECT_GT(reconstruct_memory_bytes(10'000'000, ReconstructMethod::cocone), 1e10);
 }
 
+// n points drawn at random on the torus of radii 1 and 0.4 around z.
+Eigen::MatrixXd random_torus_samples(int n) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
+  Eigen::MatrixXd P(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double u = angle(random), v = angle(random);
+    P.row(i) << (1 + 0.4 * std::cos(v)) * std::cos(u), (1 + 0.4 * std::cos(v)) * std::sin(u), 0.4 * std::sin(v);
+  }
+  return P;
+}
+
+// Random samples of a torus make about 18 Delaunay cells a point, even samples of a sphere about 5:
+// at 100,000 points both pass the check up front (220 MB), and only the torus's are stopped as their
+// triangulation grows (to about 400 MB).
+TEST(ReconstructInput, RefusedWhenTheTriangulationOutgrowsTheMemory) {
+  ReconstructOptions options = exact_points();
+  options.max_memory_bytes = 3e8;
+  test::expect_input_error([&] { run(random_torus_samples(100'000), options); }, "of the points makes");
+  expect_closed_manifold(run(sphere_samples(100'000, 1.0), options), 0);
+}
+
+// Crust's poles of a torus lie near the tube's axis, and the triangulation of the samples and their
+// poles grows to many times the samples' cells; stopped there, though the samples' triangulation
+// (about 400 MB) and the check up front (600 MB) pass.
+TEST(ReconstructInput, CrustRefusedWhenThePolesTriangulationOutgrowsTheMemory) {
+  ReconstructOptions options = exact_points(ReconstructMethod::crust);
+  options.max_memory_bytes = 6.5e8;
+  test::expect_input_error([&] { run(random_torus_samples(100'000), options); }, "of the points and their poles");
+}
+
 TEST(ReconstructInput, InvalidOptions) {
   ReconstructOptions options;
   options.cocone_angle_deg = 95;

@@ -21,7 +21,8 @@ std::pair<int, int> find_facet(const Tetrahedralization& t, int a, int b, int c)
 
 }  // namespace
 
-FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progress& progress) {
+FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progress& progress,
+                         const BatchCheck& after_batch) {
   const int n = int(t.points.size());
   std::vector<int> pole_cells;
   for (int v = 0; v < n; ++v)
@@ -35,7 +36,7 @@ FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progre
   Tetrahedralization with_poles;
   {
     auto phase = progress.phase(0.0, 0.8);
-    with_poles = delaunay_tetrahedralization(points, progress);
+    with_poles = delaunay_tetrahedralization(points, progress, after_batch);
   }
   FacetSet crust(t);
   tbb::parallel_for(tbb::blocked_range<int>(0, with_poles.num_cells(), 2048), [&](const tbb::blocked_range<int>& range) {

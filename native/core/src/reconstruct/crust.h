@@ -12,6 +12,7 @@
 
 namespace tessa::reconstruction {
 
-FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progress& progress);
+FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progress& progress,
+                         const BatchCheck& after_batch = {});
 
 }  // namespace tessa::reconstruction

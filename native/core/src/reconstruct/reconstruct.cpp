@@ -63,12 +63,43 @@ std::string gigabytes(double bytes) {
   return text.str();
 }
 
-void require_memory(double needed, double limit, long long n, const char* what) {
+// `why`, when given, says in parentheses what made the need grow.
+void require_memory(double needed, double limit, long long n, const std::string& what, const std::string& why = "") {
   if (limit <= 0) limit = available_memory_bytes();
   if (needed > limit)
-    throw InputError(std::string(what) + " of " + std::to_string(n) + " points needs about " + gigabytes(needed) +
-                     " of memory, but only " + gigabytes(limit) +
+    throw InputError(what + " of " + std::to_string(n) + " points needs about " + gigabytes(needed) + " of memory" +
+                     (why.empty() ? "" : " (" + why + ")") + ", but only " + gigabytes(limit) +
                      " are available; reduce the points first (grid simplification or resampling)");
+}
+
+// Per point at the peak of a run, measured on scans and dense mesh samples (bench_reconstruct),
+// whose Delaunay triangulations make about kEvenCellsPerPoint cells a point (the bunny's vertices
+// and dense samples of it: 6.8; a sphere's: 5.0). Tube-like surfaces make more: even samples of a
+// torus 12.8 cells a point, random ones 21.7, and a million of those took Cocone 2.94 GB against
+// 1.52 GB for the bunny's: 95 bytes a point for each cell a point beyond, kBytesPerCell with the
+// margin of the figure for the bunny (2200 bytes a point against 1520 measured). Crust's
+// triangulation of the samples and their poles made 5.9 cells a point on the bunny (17.6 million
+// for a million samples; 3.95 GB in all), but on a torus its poles near the tube's axis made 91.
+constexpr double kCoconeBytesPerPoint = 2200, kEvenCellsPerPoint = 7, kBytesPerCell = 150;
+
+// The memory Cocone, and Crust before its second triangulation, needs at its peak on n points whose
+// Delaunay triangulation makes `cells_per_point` cells a point.
+double delaunay_peak_bytes(long long n, double cells_per_point) {
+  return double(n) * (kCoconeBytesPerPoint + kBytesPerCell * std::max(0.0, cells_per_point - kEvenCellsPerPoint));
+}
+
+std::string reconstruction_name(ReconstructMethod method) {
+  return std::string("reconstruction (") + method_name(method) + ")";
+}
+
+// require_memory for a need that grew with the cells of the Delaunay triangulation of `what`.
+void require_memory_for_cells(double needed, double limit, long long n, ReconstructMethod method, const char* what,
+                              double cells_per_point) {
+  std::ostringstream why;
+  why.precision(3);
+  why << "the Delaunay triangulation of " << what << " makes " << cells_per_point << " cells a point, against about "
+      << kEvenCellsPerPoint << " for samples of a surface such as the Stanford bunny";
+  require_memory(needed, limit, n, reconstruction_name(method), why.str());
 }
 
 long long referenced_vertices(const Mesh& mesh) {
@@ -83,38 +114,56 @@ long long referenced_vertices(const Mesh& mesh) {
 void delaunay_reconstruction(const std::vector<Eigen::Vector3d>& points, const ReconstructOptions& options,
                              ReconstructResult& result, Progress& progress) {
   using namespace reconstruction;
+  const long long n = (long long)points.size();
+  const double limit = options.max_memory_bytes > 0 ? options.max_memory_bytes : available_memory_bytes();
   Tetrahedralization t;
   {
     auto phase = progress.phase(0.0, 0.3);
     ScopedTimer timer(result.seconds, "delaunay");
-    t = delaunay_tetrahedralization(points, progress);
+    // The memory needed up front assumed kEvenCellsPerPoint; samples of a tube-like surface make up
+    // to three times the cells, and are checked as their triangulation grows.
+    t = delaunay_tetrahedralization(points, progress, [&](long long inserted, long long, long long cells) {
+      const double per_point = double(cells) / double(inserted);
+      require_memory_for_cells(delaunay_peak_bytes(n, per_point), limit, n, options.method, "the points", per_point);
+    });
   }
+  // Each step of a million points takes a second or more: each reports when done.
   Poles poles;
   {
     ScopedTimer timer(result.seconds, "poles");
     poles = compute_poles(t, progress);
+    progress.report(0.35);
   }
   FacetSet candidates(t);
   if (options.method == ReconstructMethod::crust) {
-    auto phase = progress.phase(0.3, 0.7);
+    auto phase = progress.phase(0.35, 0.6);
     ScopedTimer timer(result.seconds, "crust");
-    candidates = crust_triangles(t, poles, progress);
+    const double first = delaunay_peak_bytes(n, double(t.num_cells()) / double(n));
+    candidates = crust_triangles(t, poles, progress, [&](long long inserted, long long total, long long cells) {
+      const double per_point = double(cells) / double(inserted);
+      require_memory_for_cells(first + kBytesPerCell * per_point * double(total), limit, n, options.method,
+                               "the points and their poles", per_point);
+    });
   } else {
     ScopedTimer timer(result.seconds, "cocone");
     candidates = cocone_triangles(t, poles, options.cocone_angle_deg * kPi / 180.0, progress);
   }
+  progress.report(0.6);
   std::vector<double> scale;
   {
     ScopedTimer timer(result.seconds, "spacing");
     scale = sampling_scales(t, candidates, progress);
+    progress.report(0.64);
   }
   if (options.gap_ratio > 0) {
     ScopedTimer timer(result.seconds, "gaps");
     remove_gap_triangles(t, scale, candidates, options.gap_ratio);
+    progress.report(0.67);
   }
   if (options.prune_ridges) {
     ScopedTimer timer(result.seconds, "pruning");
     prune_sharp_ridges(t, candidates, progress);
+    progress.report(0.7);
   }
   result.candidate_triangles = candidates.count();
   std::vector<uint8_t> inside;
@@ -161,9 +210,8 @@ ReconstructMethod method_from_name(const std::string& name) {
 }
 
 double reconstruct_memory_bytes(long long n, ReconstructMethod method) {
-  // Per point at the peak of a run, measured on scans and dense mesh samples (bench_reconstruct).
   switch (method) {
-    case ReconstructMethod::cocone: return double(n) * 2200.0;
+    case ReconstructMethod::cocone: return double(n) * kCoconeBytesPerPoint;
     case ReconstructMethod::crust: return double(n) * 6000.0;
     case ReconstructMethod::advancing_front: return double(n) * 1500.0;
     case ReconstructMethod::poisson: return double(n) * 4000.0;
@@ -208,7 +256,7 @@ ReconstructResult reconstruct(const PointSet& input, const ReconstructOptions& o
     if (n < 4)
       throw InputError("a surface needs at least 4 distinct points; " + std::to_string(n) + " remain after preprocessing");
     require_memory(reconstruct_memory_bytes(n, options.method), options.max_memory_bytes, n,
-                   (std::string("reconstruction (") + method_name(options.method) + ")").c_str());
+                   reconstruction_name(options.method));
 
     const std::vector<Eigen::Vector3d> points = reconstruction::to_vectors(result.points.P);
     {

@@ -5,6 +5,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/property_map.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
@@ -27,17 +30,27 @@ using Delaunay = CGAL::Delaunay_triangulation_3<
                                                  CGAL::Triangulation_cell_base_with_info_3<int, Kernel>,
                                                  ConcurrencyTag>>;
 
-// Points are inserted in batches, so that cancellation is noticed within a fraction of the run.
-constexpr size_t kMinBatch = 50'000;
-constexpr int kBatches = 16;
+// Points are inserted in batches, each followed by a report (so a check for cancellation) and by
+// the caller's check of the cells made. Batches of a sixteenth of the points took up to 3.7 s each
+// on a million random samples of a torus, so they are of fixed size, cut from one spatial sort of
+// all the points (CGAL's Hilbert sort by scales, as its own insertion of a range does): consecutive
+// points then lie close together, and each point's location walk stays short. In batches of 50,000
+// sorted alone, Crust on a million samples of the bunny took 121 s (81 s in sixteenths), and 55 s
+// with the one sort.
+constexpr size_t kBatch = 50'000;
 
 template <class Triangulation>
-void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& input, Progress& progress) {
-  const size_t batch = std::max(kMinBatch, input.size() / kBatches + 1);
-  for (size_t begin = 0; begin < input.size(); begin += batch) {
-    const size_t end = std::min(input.size(), begin + batch);
+void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& input, Progress& progress,
+                       const BatchCheck& after_batch) {
+  if (input.size() > kBatch) {
+    using Traits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::First_of_pair_property_map<std::pair<Point, int>>>;
+    CGAL::spatial_sort<CGAL::Parallel_if_available_tag>(input.begin(), input.end(), Traits());
+  }
+  for (size_t begin = 0; begin < input.size(); begin += kBatch) {
+    const size_t end = std::min(input.size(), begin + kBatch);
     dt.insert(input.begin() + long(begin), input.begin() + long(end));
     progress.report(0.8 * double(end) / double(input.size()));
+    if (after_batch) after_batch((long long)end, (long long)input.size(), (long long)dt.tds().number_of_cells());
   }
 }
 
@@ -61,13 +74,15 @@ void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c) c->info() = id++;
   std::vector<std::array<int, 4>> cells(n), neighbors(n);
   id = 0;
-  for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c, ++id)
+  for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c, ++id) {
+    if (id % (1 << 20) == 0) progress.check();
     for (int k = 0; k < 4; ++k) {
       const auto v = c->vertex(k);
       cells[id][k] = dt.is_infinite(v) ? kInfinite : v->info();
       neighbors[id][k] = c->neighbor(k)->info();
     }
-  progress.check();
+  }
+  progress.report(0.84);
   dt.clear();
 
   // Cells sorted by their sorted vertex lists: the order no longer depends on insertion.
@@ -80,7 +95,9 @@ void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   });
   std::vector<int> rank(n);
   std::iota(rank.begin(), rank.end(), 0);
+  progress.report(0.86);
   tbb::parallel_sort(rank.begin(), rank.end(), [&](int a, int b) { return sorted[a] < sorted[b]; });
+  progress.report(0.9);
   std::vector<int> position(n);
   for (int i = 0; i < n; ++i) position[rank[i]] = i;
   t.cells.resize(n);
@@ -164,13 +181,8 @@ Eigen::Vector3d circumcenter(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   return a + offset;
 }
 
-double tetrahedralization_bytes(long long n) {
-  // About 6.7 cells per point: CGAL's structure (~500 bytes a point, measured) and the flat copy
-  // (vertices, neighbours, sort keys and orders, centers, incidence) alive together while flattening.
-  return double(n) * 1400.0;
-}
-
-Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d>& points, Progress& progress) {
+Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d>& points, Progress& progress,
+                                               const BatchCheck& after_batch) {
   Tetrahedralization t;
   t.points = points;
   std::vector<std::pair<Point, int>> input(points.size());
@@ -183,12 +195,12 @@ Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d
     for (const auto& p : input) box += p.first.bbox();
     typename Triangulation::Lock_data_structure locks(box, 50);
     Triangulation dt(&locks);
-    insert_in_batches(dt, input, progress);
+    insert_in_batches(dt, input, progress, after_batch);
     dimension = dt.dimension();
     if (dimension == 3) flatten(dt, t, progress);
   } else {
     Delaunay<CGAL::Sequential_tag> dt;
-    insert_in_batches(dt, input, progress);
+    insert_in_batches(dt, input, progress, after_batch);
     dimension = dt.dimension();
     if (dimension == 3) flatten(dt, t, progress);
   }
@@ -210,6 +222,7 @@ Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d
       t.centers[c] = circumcenter(t.points[v[0]], t.points[v[1]], t.points[v[2]], t.points[v[3]], max_radius);
     }
   });
+  progress.report(0.96);
   build_incidence(t);
   progress.report(1.0);
   return t;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "tessa/progress.h"
@@ -55,9 +56,15 @@ struct Tetrahedralization {
   int incident_count(int v) const { return incident_begin[v + 1] - incident_begin[v]; }
 };
 
-// Throws InputError when fewer than 4 distinct points are given or all of them are coplanar. Polls
-// `progress` between insertion batches.
-Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d>& points, Progress& progress);
+// Called after each batch of insertions with the points inserted so far, of `total`, and the cells
+// they made, so that the caller can stop (by throwing) a triangulation that would outgrow its
+// memory: random samples of a torus make 22 cells a point, the bunny's 7.
+using BatchCheck = std::function<void(long long inserted, long long total, long long cells)>;
+
+// Throws InputError when fewer than 4 distinct points are given or all of them are coplanar. Reports
+// to `progress` after each insertion batch.
+Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d>& points, Progress& progress,
+                                               const BatchCheck& after_batch = {});
 
 // Throws the InputError of delaunay_tetrahedralization when the points do not span three dimensions
 // (exact predicates), for the methods that triangulate them elsewhere.
@@ -67,8 +74,5 @@ void require_three_dimensions(const std::vector<Eigen::Vector3d>& points);
 // from a (a flat cell's center is at infinity along the normal of its plane).
 Eigen::Vector3d circumcenter(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                              const Eigen::Vector3d& d, double max_radius);
-
-// Bytes the triangulation of n points takes at its peak (CGAL's structure and the flat copy).
-double tetrahedralization_bytes(long long n);
 
 }  // namespace tessa::reconstruction
