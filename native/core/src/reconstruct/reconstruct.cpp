@@ -121,10 +121,11 @@ void delaunay_reconstruction(const std::vector<Eigen::Vector3d>& points, const R
     auto phase = progress.phase(0.0, 0.3);
     ScopedTimer timer(result.seconds, "delaunay");
     // The memory needed up front assumed kEvenCellsPerPoint; samples of a tube-like surface make up
-    // to three times the cells, and are checked as their triangulation grows.
+    // to three times the cells, and are checked again as their triangulation grows.
     t = delaunay_tetrahedralization(points, progress, [&](long long inserted, long long, long long cells) {
       const double per_point = double(cells) / double(inserted);
-      require_memory_for_cells(delaunay_peak_bytes(n, per_point), limit, n, options.method, "the points", per_point);
+      if (per_point > kEvenCellsPerPoint)
+        require_memory_for_cells(delaunay_peak_bytes(n, per_point), limit, n, options.method, "the points", per_point);
     });
   }
   // Each step of a million points takes a second or more: each reports when done.
