@@ -69,17 +69,21 @@ std::vector<uint8_t> label_cells(const Tetrahedralization& t, const Poles& poles
   tbb::parallel_for(0, n, [&](int c) {
     if (!t.infinite(c)) radius[c] = (t.centers[c] - t.points[t.cells[c][0]]).norm();
   });
-  // Per facet side: the signed evidence (positive: same side), computed once, in parallel.
+  // Per facet side: the signed evidence (positive: same side), computed once a facet, in parallel, by
+  // the thread of its lower cell, which alone writes both of its sides.
   std::vector<float> evidence(4 * size_t(n));
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& range) {
     progress.check();
     for (int c = range.begin(); c < range.end(); ++c)
       for (int k = 0; k < 4; ++k) {
+        const int d = t.neighbors[c][k];
+        if (d < c) continue;
         double x = sphere_cosine(t, radius, c, k);
         if (candidates.contains(c, k)) x -= kCandidateBias;
-        evidence[4 * size_t(c) + k] = float(x);
+        evidence[4 * size_t(c) + k] = evidence[4 * size_t(d) + t.mirror(c, k)] = float(x);
       }
   });
+  progress.report(0.25);
 
   // The two poles of a sample, as links between cells: partner[partner_begin[c] ..].
   std::vector<int> partner_begin(n + 1, 0);
@@ -104,6 +108,7 @@ std::vector<uint8_t> label_cells(const Tetrahedralization& t, const Poles& poles
       partner[fill[links[i][1]]++] = {links[i][0], link_confidence[i]};
     }
   }
+  progress.report(0.3);
 
   enum : uint8_t { kUnknown = 0, kOutside = 1, kInside = 2 };
   std::vector<uint8_t> label(n, kUnknown);
@@ -117,7 +122,7 @@ std::vector<uint8_t> label_cells(const Tetrahedralization& t, const Poles& poles
     if (label[c] != kUnknown) continue;
     const bool inside = step.inside;
     label[c] = inside ? kInside : kOutside;
-    if (++labeled % 65536 == 0) progress.report(double(labeled) / n);
+    if (++labeled % 65536 == 0) progress.report(0.3 + 0.7 * double(labeled) / n);
     for (int k = 0; k < 4; ++k) {
       const int d = t.neighbors[c][k];
       if (label[d] != kUnknown) continue;

@@ -9,7 +9,6 @@
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/property_map.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
@@ -54,15 +53,67 @@ void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& in
   }
 }
 
+// The permutation that sorts v ascending, and whether it is odd. A sorting network, each of whose
+// swaps flips the parity: std::sort and an inversion count took 2.9 s for the 22 million cells of a
+// million random samples of a torus.
+std::pair<std::array<int, 4>, bool> sorting_permutation(const std::array<int, 4>& v) {
+  std::array<int, 4> order{0, 1, 2, 3};
+  bool odd = false;
+  auto sort_pair = [&](int i, int j) {
+    if (v[order[j]] < v[order[i]]) {
+      std::swap(order[i], order[j]);
+      odd = !odd;
+    }
+  };
+  sort_pair(0, 1);
+  sort_pair(2, 3);
+  sort_pair(0, 2);
+  sort_pair(1, 3);
+  sort_pair(1, 2);
+  return {order, odd};
+}
+
 // The canonical form of cell c: its vertices ascending, except that the last two are swapped when
 // sorting took an odd permutation, so that the orientation is kept. Returns the permutation.
 std::array<int, 4> canonical_order(const std::array<int, 4>& v) {
-  std::array<int, 4> order{0, 1, 2, 3};
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return v[a] < v[b]; });
-  int inversions = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) inversions += order[i] > order[j];
-  if (inversions % 2) std::swap(order[2], order[3]);
+  auto [order, odd] = sorting_permutation(v);
+  if (odd) std::swap(order[2], order[3]);
+  return order;
+}
+
+// The cells in canonical order: sorted by their sorted vertex lists, so that the order no longer
+// depends on insertion. Distinct cells have distinct vertex sets, so the order is total. A bucket sort
+// by the smallest vertex, then a sort of each bucket's few cells (22 on average for random samples of
+// a torus), with the rest of the key beside the cell: a comparison sort of the cell indices through
+// their keys took 3 s for the 22 million cells of a million such points, mostly in cache misses.
+std::vector<int> canonical_cell_order(const std::vector<std::array<int, 4>>& cells, int num_points,
+                                      Progress& progress) {
+  struct Entry {
+    std::array<int, 3> rest;
+    int cell;
+  };
+  const int n = int(cells.size());
+  // Bucket v + 1 holds the cells whose smallest vertex is v (bucket 0: those with the infinite one).
+  std::vector<int> begin(size_t(num_points) + 2, 0);
+  for (const auto& cell : cells) ++begin[size_t(*std::min_element(cell.begin(), cell.end()) + 2)];
+  std::partial_sum(begin.begin(), begin.end(), begin.begin());
+  std::vector<Entry> entries(n);
+  {
+    std::vector<int> fill(begin.begin(), begin.end() - 1);
+    for (int c = 0; c < n; ++c) {
+      const std::array<int, 4> k = sorting_permutation(cells[c]).first;
+      entries[fill[size_t(cells[c][k[0]] + 1)]++] = {{cells[c][k[1]], cells[c][k[2]], cells[c][k[3]]}, c};
+    }
+  }
+  progress.report(0.86);
+  tbb::parallel_for(tbb::blocked_range<int>(0, num_points + 1, 8192), [&](const tbb::blocked_range<int>& range) {
+    progress.check();
+    for (int b = range.begin(); b < range.end(); ++b)
+      std::sort(entries.begin() + begin[b], entries.begin() + begin[b + 1],
+                [](const Entry& x, const Entry& y) { return x.rest < y.rest; });
+  });
+  std::vector<int> order(n);
+  tbb::parallel_for(0, n, [&](int i) { order[i] = entries[i].cell; });
   return order;
 }
 
@@ -70,43 +121,43 @@ template <class Triangulation>
 void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   auto& tds = dt.tds();
   const int n = int(tds.number_of_cells());
+  std::vector<typename Triangulation::Cell_handle> handles;
+  handles.reserve(n);
   int id = 0;
-  for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c) c->info() = id++;
-  std::vector<std::array<int, 4>> cells(n), neighbors(n);
-  id = 0;
-  for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c, ++id) {
-    if (id % (1 << 20) == 0) progress.check();
-    for (int k = 0; k < 4; ++k) {
-      const auto v = c->vertex(k);
-      cells[id][k] = dt.is_infinite(v) ? kInfinite : v->info();
-      neighbors[id][k] = c->neighbor(k)->info();
-    }
+  for (auto c = tds.cells_begin(); c != tds.cells_end(); ++c) {
+    c->info() = id++;
+    handles.push_back(c);
   }
+  // Reading the neighbours' and vertices' ids is a cache miss each: in parallel.
+  std::vector<std::array<int, 4>> cells(n), neighbors(n);
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1 << 16), [&](const tbb::blocked_range<int>& range) {
+    progress.check();
+    for (int c = range.begin(); c < range.end(); ++c)
+      for (int k = 0; k < 4; ++k) {
+        const auto v = handles[c]->vertex(k);
+        cells[c][k] = dt.is_infinite(v) ? kInfinite : v->info();
+        neighbors[c][k] = handles[c]->neighbor(k)->info();
+      }
+  });
+  handles = {};
   progress.report(0.84);
   dt.clear();
 
-  // Cells sorted by their sorted vertex lists: the order no longer depends on insertion.
-  std::vector<std::array<int, 4>> keys(n), sorted(n), orders(n);
-  tbb::parallel_for(0, n, [&](int c) {
-    orders[c] = canonical_order(cells[c]);
-    for (int k = 0; k < 4; ++k) keys[c][k] = cells[c][orders[c][k]];
-    sorted[c] = cells[c];
-    std::sort(sorted[c].begin(), sorted[c].end());
-  });
-  std::vector<int> rank(n);
-  std::iota(rank.begin(), rank.end(), 0);
-  progress.report(0.86);
-  tbb::parallel_sort(rank.begin(), rank.end(), [&](int a, int b) { return sorted[a] < sorted[b]; });
+  const std::vector<int> order = canonical_cell_order(cells, int(t.points.size()), progress);
   progress.report(0.9);
   std::vector<int> position(n);
-  for (int i = 0; i < n; ++i) position[rank[i]] = i;
+  tbb::parallel_for(0, n, [&](int i) { position[order[i]] = i; });
   t.cells.resize(n);
   t.neighbors.resize(n);
   tbb::parallel_for(0, n, [&](int i) {
-    const int c = rank[i];
-    t.cells[i] = keys[c];
-    for (int k = 0; k < 4; ++k) t.neighbors[i][k] = position[neighbors[c][orders[c][k]]];
+    const int c = order[i];
+    const std::array<int, 4> k = canonical_order(cells[c]);
+    for (int j = 0; j < 4; ++j) {
+      t.cells[i][j] = cells[c][k[j]];
+      t.neighbors[i][j] = position[neighbors[c][k[j]]];
+    }
   });
+  progress.report(0.92);
 }
 
 void build_incidence(Tetrahedralization& t) {
