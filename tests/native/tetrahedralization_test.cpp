@@ -76,13 +76,14 @@ void expect_canonical(const Tetrahedralization& t) {
   EXPECT_EQ(vertices - int(edges.size()) + 2 * n - n, 0);
 }
 
+// More points than one insertion batch holds.
 TEST(Tetrahedralization, RandomPointsGiveCanonicalCellsWhateverTheThreadCount) {
-  const auto points = random_points(3000);
+  const auto points = random_points(60'000);
   const Tetrahedralization one = on_threads(points, 1), two = on_threads(points, 2);
   expect_canonical(two);
   EXPECT_EQ(one.cells, two.cells);
   EXPECT_EQ(one.neighbors, two.neighbors);
-  for (int p = 0; p < 3000; ++p) EXPECT_GT(two.incident_count(p), 0);
+  for (int p = 0; p < int(points.size()); ++p) EXPECT_GT(two.incident_count(p), 0);
 }
 
 TEST(Tetrahedralization, CosphericalLatticeGivesCanonicalCellsWhateverTheThreadCount) {

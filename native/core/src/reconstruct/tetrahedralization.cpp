@@ -101,6 +101,7 @@ std::vector<int> canonical_cell_order(const std::vector<std::array<int, 4>>& cel
   {
     std::vector<int> fill(begin.begin(), begin.end() - 1);
     for (int c = 0; c < n; ++c) {
+      if (c % (1 << 20) == 0) progress.check();
       const std::array<int, 4> k = sorting_permutation(cells[c]).first;
       entries[fill[size_t(cells[c][k[0]] + 1)]++] = {{cells[c][k[1]], cells[c][k[2]], cells[c][k[3]]}, c};
     }
@@ -149,12 +150,15 @@ void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   tbb::parallel_for(0, n, [&](int i) { position[order[i]] = i; });
   t.cells.resize(n);
   t.neighbors.resize(n);
-  tbb::parallel_for(0, n, [&](int i) {
-    const int c = order[i];
-    const std::array<int, 4> k = canonical_order(cells[c]);
-    for (int j = 0; j < 4; ++j) {
-      t.cells[i][j] = cells[c][k[j]];
-      t.neighbors[i][j] = position[neighbors[c][k[j]]];
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1 << 16), [&](const tbb::blocked_range<int>& range) {
+    progress.check();
+    for (int i = range.begin(); i < range.end(); ++i) {
+      const int c = order[i];
+      const std::array<int, 4> k = canonical_order(cells[c]);
+      for (int j = 0; j < 4; ++j) {
+        t.cells[i][j] = cells[c][k[j]];
+        t.neighbors[i][j] = position[neighbors[c][k[j]]];
+      }
     }
   });
   progress.report(0.92);
