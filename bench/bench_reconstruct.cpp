@@ -6,6 +6,8 @@
 //                                                      quality tables (of the named meshes) and the bunny timing
 //   bench_reconstruct --scale N [--mesh NAME]          N points sampled on a mesh: time and peak memory
 //   bench_reconstruct --noise-seeds N [--case NAME]... cocone on noisy samples drawn with seeds 1..N
+//   bench_reconstruct --scale N --busy K               the same while K other processes spin, as other
+//                                                      programs holding the cores would
 //
 // Noisy inputs: every vertex moved by Gaussian noise of σ = 0.2% of the bounding-box diagonal, and 5%
 // more points uniform in the bounding box; reconstructed with the default preprocessing. Hausdorff
@@ -21,6 +23,10 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "tessa/errors.h"
 #include "tessa/io.h"
@@ -44,6 +50,33 @@ double peak_memory_bytes() {
   return 0;
 }
 void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+// Child processes that spin until this goes out of scope: the load of other programs.
+class BusyProcesses {
+ public:
+  explicit BusyProcesses(int count) {
+    for (int k = 0; k < count; ++k) {
+      const pid_t pid = fork();
+      if (pid == 0)
+        for (volatile unsigned long spin = 0;; ++spin) {
+        }
+      children_.push_back(pid);
+    }
+  }
+  ~BusyProcesses() {
+    for (pid_t pid : children_) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+
+ private:
+  std::vector<pid_t> children_;
+};
+
+std::string busy_text(int busy) {
+  return busy > 0 ? ", " + std::to_string(busy) + " other processes spinning meanwhile" : "";
+}
 
 PointSet noisy(const Mesh& mesh, unsigned seed) {
   const double diagonal = bounding_box_diagonal(mesh.V);
@@ -209,17 +242,19 @@ void bunny_timing(const std::string& folder, int runs) {
   }
 }
 
-int scale_run(const std::string& folder, const std::string& mesh_name, long long n, const std::string& method) {
+int scale_run(const std::string& folder, const std::string& mesh_name, long long n, const std::string& method,
+              int busy) {
   const Mesh mesh = read_mesh(folder + "/" + mesh_name);
   const PointSet points = surface_samples(mesh, n, 11);
-  std::printf("\n### Scale: %lld points sampled uniformly on %s, %s, no preprocessing\n\n", n, mesh_name.c_str(),
-              method.c_str());
+  std::printf("\n### Scale: %lld points sampled uniformly on %s, %s, no preprocessing%s\n\n", n, mesh_name.c_str(),
+              method.c_str(), busy_text(busy).c_str());
   ReconstructOptions options;
   options.method = method_from_name(method);
   options.preprocess = false;
   reset_peak_memory();
   const double before = peak_memory_bytes();
   Progress progress;
+  const BusyProcesses load(busy);
   const auto start = std::chrono::steady_clock::now();
   try {
     const ReconstructResult r = reconstruct(points, options, progress);
@@ -244,7 +279,7 @@ int scale_run(const std::string& folder, const std::string& mesh_name, long long
 int main(int argc, char** argv) {
   std::string folder = TESSA_SHARED_MESHES, mesh = "stanford-bunny.obj", method = "cocone";
   long long scale = 0;
-  int runs = 5, noise_seeds = 0;
+  int runs = 5, noise_seeds = 0, busy = 0;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -259,9 +294,10 @@ int main(int argc, char** argv) {
     else if (arg == "--method") method = value();
     else if (arg == "--case") cases.push_back(value());
     else if (arg == "--noise-seeds") noise_seeds = std::stoi(value());
+    else if (arg == "--busy") busy = std::stoi(value());
     else {
       std::fprintf(stderr,
-                   "usage: %s [--meshes DIR] [--runs N] [--case NAME]... | --scale N [--mesh NAME] [--method M] | "
+                   "usage: %s [--meshes DIR] [--runs N] [--case NAME]... | --scale N [--mesh NAME] [--method M] [--busy K] | "
                    "--noise-seeds N [--case NAME]...\n",
                    argv[0]);
       return 2;
@@ -271,7 +307,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no test meshes at %s (pass --meshes DIR)\n", folder.c_str());
     return 1;
   }
-  if (scale > 0) return scale_run(folder, mesh, scale, method);
+  if (scale > 0) return scale_run(folder, mesh, scale, method, busy);
   if (cases.empty()) cases.assign(std::begin(kMeshes), std::end(kMeshes));
   if (noise_seeds > 0) {
     noise_seed_table(folder, cases, noise_seeds);

@@ -1,16 +1,22 @@
 // The flat Delaunay tetrahedralization that Cocone and Crust read: cells positively oriented and in
 // canonical order, neighbours linked both ways across the facets they share, the Euler relation of
-// the 3-sphere, and the same arrays whatever the thread count, on points in general position and on
-// a lattice, where every cube's eight corners are cospherical.
+// the 3-sphere, and the same arrays whatever the thread count or the CPU time other programs leave
+// it, on points in general position and on a lattice, where every cube's eight corners are
+// cospherical.
 #include <gtest/gtest.h>
 
 #include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "reconstruct/tetrahedralization.h"
 #include "tessa/progress.h"
@@ -96,6 +102,29 @@ TEST(Tetrahedralization, CosphericalLatticeGivesCanonicalCellsWhateverTheThreadC
   int infinite = 0;
   for (int c = 0; c < two.num_cells(); ++c) infinite += two.infinite(c);
   EXPECT_EQ(infinite, 2 * 6 * 121);
+}
+
+// With other processes spinning on every core, the insertion gets less CPU time than its threads
+// ask for and goes on with fewer threads (one here, sequentially, in the parallel triangulation):
+// the same cells.
+TEST(Tetrahedralization, SameCellsWhenOtherProgramsHoldTheCores) {
+  const auto points = random_points(120'000);
+  const Tetrahedralization free = on_threads(points, 2);
+  std::vector<pid_t> busy;
+  for (unsigned k = 0; k < std::max(2u, std::thread::hardware_concurrency()); ++k) {
+    const pid_t pid = fork();
+    if (pid == 0)
+      for (volatile unsigned long spin = 0;; ++spin) {
+      }
+    busy.push_back(pid);
+  }
+  const Tetrahedralization loaded = on_threads(points, 2);
+  for (pid_t pid : busy) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  EXPECT_EQ(free.cells, loaded.cells);
+  EXPECT_EQ(free.neighbors, loaded.neighbors);
 }
 
 }  // namespace

@@ -13,6 +13,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
 #include <numeric>
 
 #include "tessa/errors.h"
@@ -38,6 +41,25 @@ using Delaunay = CGAL::Delaunay_triangulation_3<
 // with the one sort.
 constexpr size_t kBatch = 50'000;
 
+// CGAL's parallel insertion locks the region it changes, and a thread that finds it locked gives up
+// and tries again: when other programs hold the cores, the system can put a holder aside in the
+// middle of an insertion while the other thread retries. With two other processes spinning on the
+// two cores, a first batch of 50,000 random torus samples took 10.2 s on two threads, which got 0.58
+// of a core between them. So each batch on several threads measures the CPU time it got per second:
+// one that got less than kFairShare of its threads' time makes the next batches run on as many
+// threads as it got (one: sequentially, as fast as ever). The first batch, and every kProbeEvery-th
+// while fewer threads run, is a short one of kProbeBatch points on every thread, which finds out
+// whether the cores are free (again) at little cost.
+constexpr double kFairShare = 0.7;
+constexpr int kProbeEvery = 10;
+constexpr size_t kProbeBatch = 5'000;
+
+double process_cpu_seconds() {
+  timespec time;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
+  return double(time.tv_sec) + 1e-9 * double(time.tv_nsec);
+}
+
 template <class Triangulation>
 void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& input, Progress& progress,
                        const BatchCheck& after_batch) {
@@ -45,9 +67,29 @@ void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& in
     using Traits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::First_of_pair_property_map<std::pair<Point, int>>>;
     CGAL::spatial_sort<CGAL::Parallel_if_available_tag>(input.begin(), input.end(), Traits());
   }
-  for (size_t begin = 0; begin < input.size(); begin += kBatch) {
-    const size_t end = std::min(input.size(), begin + kBatch);
-    dt.insert(input.begin() + long(begin), input.begin() + long(end));
+  auto* const locks = dt.get_lock_data_structure();
+  struct RestoreLocks {
+    Triangulation& triangulation;
+    decltype(locks) saved;
+    ~RestoreLocks() { triangulation.set_lock_data_structure(saved); }
+  } restore{dt, locks};  // also when a check throws
+  const int most = locks ? tbb::this_task_arena::max_concurrency() : 1;
+  int threads = most, since_probe = 0;
+  for (size_t begin = 0; begin < input.size();) {
+    const bool probe = begin == 0 || (threads < most && ++since_probe >= kProbeEvery);
+    const int used = probe ? most : threads;
+    const size_t end = std::min(input.size(), begin + (probe ? kProbeBatch : kBatch));
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu = process_cpu_seconds();
+    dt.set_lock_data_structure(used > 1 ? locks : nullptr);
+    tbb::task_arena(used).execute([&] { dt.insert(input.begin() + long(begin), input.begin() + long(end)); });
+    if (used > 1) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double cores = (process_cpu_seconds() - cpu) / std::max(seconds, 1e-6);
+      threads = cores >= kFairShare * used ? used : std::max(1, int(std::lround(cores)));
+      if (probe) since_probe = 0;
+    }
+    begin = end;
     progress.report(0.8 * double(end) / double(input.size()));
     if (after_batch) after_batch((long long)end, (long long)input.size(), (long long)dt.tds().number_of_cells());
   }
