@@ -1,16 +1,36 @@
 // Progress: phases map the fractions operations report, and both ways of cancelling stop them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 #include <vector>
 
 #include "tessa/errors.h"
+#include "tessa/parallel.h"
 #include "tessa/progress.h"
 #include "tessa/quality.h"
 #include "test_support.h"
 
 namespace tessa {
 namespace {
+
+// A parallel loop over ten million elements visits each once and reports between its runs: its
+// last elements see the progress it reported before them, its first see none.
+TEST(Progress, ParallelLoopReportsBetweenRuns) {
+  const int n = 10'000'000;
+  Progress progress;
+  std::vector<uint8_t> visits(n, 0);
+  std::vector<float> seen(n);
+  parallel_for_reporting(n, progress, 0.2, 0.6, [&](int i) {
+    ++visits[i];
+    seen[i] = float(progress.fraction());
+  });
+  EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), n);
+  EXPECT_EQ(seen.front(), 0.0f);
+  EXPECT_GT(seen.back(), 0.2f);
+  EXPECT_LT(seen.back(), 0.6f);
+  EXPECT_DOUBLE_EQ(progress.fraction(), 0.6);
+}
 
 TEST(Progress, PhasesMapFractions) {
   Progress progress;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tessa/parallel.h"
+
 namespace tessa::reconstruction {
 namespace {
 
@@ -72,18 +74,15 @@ std::vector<uint8_t> label_cells(const Tetrahedralization& t, const Poles& poles
   // Per facet side: the signed evidence (positive: same side), computed once a facet, in parallel, by
   // the thread of its lower cell, which alone writes both of its sides.
   std::vector<float> evidence(4 * size_t(n));
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& range) {
-    progress.check();
-    for (int c = range.begin(); c < range.end(); ++c)
-      for (int k = 0; k < 4; ++k) {
-        const int d = t.neighbors[c][k];
-        if (d < c) continue;
-        double x = sphere_cosine(t, radius, c, k);
-        if (candidates.contains(c, k)) x -= kCandidateBias;
-        evidence[4 * size_t(c) + k] = evidence[4 * size_t(d) + t.mirror(c, k)] = float(x);
-      }
+  parallel_for_reporting(n, progress, 0.0, 0.25, [&](int c) {
+    for (int k = 0; k < 4; ++k) {
+      const int d = t.neighbors[c][k];
+      if (d < c) continue;
+      double x = sphere_cosine(t, radius, c, k);
+      if (candidates.contains(c, k)) x -= kCandidateBias;
+      evidence[4 * size_t(c) + k] = evidence[4 * size_t(d) + t.mirror(c, k)] = float(x);
+    }
   });
-  progress.report(0.25);
 
   // The two poles of a sample, as links between cells: partner[partner_begin[c] ..].
   std::vector<int> partner_begin(n + 1, 0);

@@ -19,6 +19,7 @@
 #include <numeric>
 
 #include "tessa/errors.h"
+#include "tessa/parallel.h"
 
 namespace tessa::reconstruction {
 namespace {
@@ -173,17 +174,14 @@ void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   }
   // Reading the neighbours' and vertices' ids is a cache miss each: in parallel.
   std::vector<std::array<int, 4>> cells(n), neighbors(n);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1 << 16), [&](const tbb::blocked_range<int>& range) {
-    progress.check();
-    for (int c = range.begin(); c < range.end(); ++c)
-      for (int k = 0; k < 4; ++k) {
-        const auto v = handles[c]->vertex(k);
-        cells[c][k] = dt.is_infinite(v) ? kInfinite : v->info();
-        neighbors[c][k] = handles[c]->neighbor(k)->info();
-      }
+  parallel_for_reporting(n, progress, 0.8, 0.84, [&](int c) {
+    for (int k = 0; k < 4; ++k) {
+      const auto v = handles[c]->vertex(k);
+      cells[c][k] = dt.is_infinite(v) ? kInfinite : v->info();
+      neighbors[c][k] = handles[c]->neighbor(k)->info();
+    }
   });
   handles = {};
-  progress.report(0.84);
   dt.clear();
 
   const std::vector<int> order = canonical_cell_order(cells, int(t.points.size()), progress);
@@ -192,18 +190,14 @@ void flatten(Triangulation& dt, Tetrahedralization& t, Progress& progress) {
   tbb::parallel_for(0, n, [&](int i) { position[order[i]] = i; });
   t.cells.resize(n);
   t.neighbors.resize(n);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1 << 16), [&](const tbb::blocked_range<int>& range) {
-    progress.check();
-    for (int i = range.begin(); i < range.end(); ++i) {
-      const int c = order[i];
-      const std::array<int, 4> k = canonical_order(cells[c]);
-      for (int j = 0; j < 4; ++j) {
-        t.cells[i][j] = cells[c][k[j]];
-        t.neighbors[i][j] = position[neighbors[c][k[j]]];
-      }
+  parallel_for_reporting(n, progress, 0.9, 0.92, [&](int i) {
+    const int c = order[i];
+    const std::array<int, 4> k = canonical_order(cells[c]);
+    for (int j = 0; j < 4; ++j) {
+      t.cells[i][j] = cells[c][k[j]];
+      t.neighbors[i][j] = position[neighbors[c][k[j]]];
     }
   });
-  progress.report(0.92);
 }
 
 void build_incidence(Tetrahedralization& t) {
@@ -311,15 +305,11 @@ Tetrahedralization delaunay_tetrahedralization(const std::vector<Eigen::Vector3d
   }
   const double max_radius = 1000.0 * (hi - lo).norm();
   t.centers.resize(t.cells.size());
-  tbb::parallel_for(tbb::blocked_range<int>(0, t.num_cells(), 4096), [&](const tbb::blocked_range<int>& range) {
-    progress.check();
-    for (int c = range.begin(); c < range.end(); ++c) {
-      if (t.infinite(c)) continue;
-      const auto& v = t.cells[c];
-      t.centers[c] = circumcenter(t.points[v[0]], t.points[v[1]], t.points[v[2]], t.points[v[3]], max_radius);
-    }
+  parallel_for_reporting(t.num_cells(), progress, 0.92, 0.96, [&](int c) {
+    if (t.infinite(c)) return;
+    const auto& v = t.cells[c];
+    t.centers[c] = circumcenter(t.points[v[0]], t.points[v[1]], t.points[v[2]], t.points[v[3]], max_radius);
   });
-  progress.report(0.96);
   build_incidence(t);
   progress.report(1.0);
   return t;
