@@ -77,7 +77,7 @@ void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& in
   const int most = locks ? tbb::this_task_arena::max_concurrency() : 1;
   int threads = most, since_probe = 0;
   for (size_t begin = 0; begin < input.size();) {
-    const bool probe = begin == 0 || (threads < most && ++since_probe >= kProbeEvery);
+    const bool probe = most > 1 && (begin == 0 || (threads < most && ++since_probe >= kProbeEvery));
     const int used = probe ? most : threads;
     const size_t end = std::min(input.size(), begin + (probe ? kProbeBatch : kBatch));
     const auto start = std::chrono::steady_clock::now();
@@ -97,8 +97,8 @@ void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& in
 }
 
 // The permutation that sorts v ascending, and whether it is odd. A sorting network, each of whose
-// swaps flips the parity: std::sort and an inversion count took 2.9 s for the 22 million cells of a
-// million random samples of a torus.
+// swaps flips the parity: with std::sort, an inversion count and a sorted copy of every cell, this
+// took 2.9 s for the 21.7 million cells of a million random samples of a torus.
 std::pair<std::array<int, 4>, bool> sorting_permutation(const std::array<int, 4>& v) {
   std::array<int, 4> order{0, 1, 2, 3};
   bool odd = false;
