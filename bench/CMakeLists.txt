@@ -6,7 +6,7 @@ target_compile_definitions(bench_reconstruct PRIVATE TESSA_SHARED_MESHES="${PROJ
 
 # Packing: tile coverage on surfaces, density in a cube, against random sequential placement (RESULTS.md).
 add_executable(bench_pack bench_pack.cpp)
-target_link_libraries(bench_pack PRIVATE tessa_core tessa_cgal)
+target_link_libraries(bench_pack PRIVATE tessa_test_support)
 
 # Isotropic remeshing: Tessa against CGAL at the same vertex counts; bench/remesh.sh adds Blender's voxel remesher.
 add_executable(bench_remesh bench_remesh.cpp)

@@ -11,11 +11,8 @@
 //
 //   bench_pack [MESH_DIR [CASE]]   MESH_DIR holds spot.obj and bunny.off (default: ../shared/data/meshes);
 //                                  CASE runs only the cases whose name contains it
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
-#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/squared_distance_3.h>
-#include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Geometry>
 #include <chrono>
@@ -23,73 +20,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <random>
 #include <string>
 
+#include "placed_meshes.h"
+#include "shapes.h"
 #include "tessa/io.h"
 #include "tessa/pack.h"
 
 using namespace tessa;
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Kernel = test::ExactKernel;
 
 namespace {
-
-Mesh from(const std::vector<Eigen::Vector3d>& V, const std::vector<std::array<int, 3>>& F) {
-  Mesh m;
-  m.V.resize(Eigen::Index(V.size()), 3);
-  m.F.resize(Eigen::Index(F.size()), 3);
-  for (size_t i = 0; i < V.size(); ++i) m.V.row(Eigen::Index(i)) = V[i].transpose();
-  for (size_t i = 0; i < F.size(); ++i) m.F.row(Eigen::Index(i)) << F[i][0], F[i][1], F[i][2];
-  return m;
-}
-
-// Each triangle split into four at its edges' midpoints, each midpoint passed through `place`.
-template <class Place>
-void subdivide(std::vector<Eigen::Vector3d>& V, std::vector<std::array<int, 3>>& F, Place place) {
-  std::map<std::pair<int, int>, int> middle;
-  auto mid = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    if (auto it = middle.find(key); it != middle.end()) return it->second;
-    V.push_back(place(V[size_t(a)] + V[size_t(b)]));
-    return middle[key] = int(V.size()) - 1;
-  };
-  std::vector<std::array<int, 3>> G;
-  for (const auto& f : F) {
-    const int a = mid(f[0], f[1]), b = mid(f[1], f[2]), c = mid(f[2], f[0]);
-    G.insert(G.end(), {{f[0], a, c}, {f[1], b, a}, {f[2], c, b}, {a, b, c}});
-  }
-  F = std::move(G);
-}
-
-Mesh icosphere(int subdivisions) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (auto& p : V) p.normalize();
-  for (int s = 0; s < subdivisions; ++s) subdivide(V, F, [](const Eigen::Vector3d& sum) { return sum.normalized(); });
-  return from(V, F);
-}
-
-// The mesh with each triangle split into four, `times` times over: the same shape, 4^times as many faces.
-Mesh subdivided(const Mesh& m, int times) {
-  std::vector<Eigen::Vector3d> V;
-  std::vector<std::array<int, 3>> F;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i).transpose());
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) F.push_back({m.F(f, 0), m.F(f, 1), m.F(f, 2)});
-  for (int s = 0; s < times; ++s) subdivide(V, F, [](const Eigen::Vector3d& sum) { return Eigen::Vector3d(0.5 * sum); });
-  return from(V, F);
-}
-
-Mesh cube() {
-  return from({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
-              {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7}, {0, 4, 2},
-               {2, 4, 6}, {1, 3, 5}, {3, 7, 5}});
-}
 
 // A closed prism of height h over a polygon given counter-clockwise around the origin.
 Mesh prism(const std::vector<Eigen::Vector2d>& polygon, double h) {
@@ -107,7 +49,7 @@ Mesh prism(const std::vector<Eigen::Vector2d>& polygon, double h) {
     F.push_back({k, j, n + j});
     F.push_back({k, n + j, n + k});
   }
-  return from(V, F);
+  return test::mesh_of(V, F);
 }
 
 // Random convex polygons of circumradius r: corners at jittered even angles on the circle.
@@ -153,62 +95,19 @@ Mesh torus(double R, double r) {
       F.push_back({a, b, c});
       F.push_back({a, c, d});
     }
-  return from(V, F);
+  return test::mesh_of(V, F);
 }
 
 // Two unit icospheres side by side, 0.4 apart: one container of two parts.
 Mesh two_spheres() {
-  const Mesh one = icosphere(2);
-  Mesh two;
-  two.V.resize(2 * one.V.rows(), 3);
-  two.F.resize(2 * one.F.rows(), 3);
-  two.V << one.V.rowwise() - Eigen::RowVector3d(1.2, 0, 0), one.V.rowwise() + Eigen::RowVector3d(1.2, 0, 0);
-  two.F << one.F, one.F.array() + int(one.V.rows());
-  return two;
+  const Mesh one = test::icosphere(2);
+  return test::disjoint_union({test::translated(one, {-1.2, 0, 0}), test::translated(one, {1.2, 0, 0})});
 }
 
 Mesh normalised(Mesh m, double size) {
   const Eigen::RowVector3d low = m.V.colwise().minCoeff(), high = m.V.colwise().maxCoeff();
   m.V = ((m.V.rowwise() - 0.5 * (low + high)) * (size / (high - low).maxCoeff())).eval();
   return m;
-}
-
-SurfaceMesh placed(const Mesh& mesh, const Eigen::Matrix4d& matrix, double shrink) {
-  Eigen::MatrixXd V = (matrix.topLeftCorner<3, 3>() * mesh.V.transpose()).colwise() + matrix.topRightCorner<3, 1>();
-  const Eigen::Vector3d centre = V.rowwise().mean();
-  V = ((V.colwise() - centre) * (1 - shrink)).colwise() + centre;
-  SurfaceMesh out;
-  std::vector<SurfaceMesh::Vertex_index> vertices;
-  for (Eigen::Index i = 0; i < V.cols(); ++i) vertices.push_back(out.add_vertex({V(0, i), V(1, i), V(2, i)}));
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    out.add_face(vertices[size_t(mesh.F(f, 0))], vertices[size_t(mesh.F(f, 1))], vertices[size_t(mesh.F(f, 2))]);
-  return out;
-}
-
-// Pairs of placed meshes that meet, by CGAL's exact predicates. Tiles are shrunk by 1% about
-// their centre first (the bar's tolerance; they may touch at gap 0). Solids in a container are
-// tested as they are, touching counting as meeting, and nesting too: shrinking interlocked
-// non-convex objects (a ring through a ring) about their centres can make them meet.
-int overlaps(const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances, bool solids) {
-  std::vector<SurfaceMesh> meshes;
-  std::vector<Eigen::AlignedBox3d> boxes;
-  for (const PackInstance& i : instances) {
-    meshes.push_back(placed(objects[size_t(i.source)], i.matrix, solids ? 0.0 : 0.01));
-    Eigen::AlignedBox3d box;
-    for (auto v : meshes.back().vertices()) {
-      const auto& p = meshes.back().point(v);
-      box.extend(Eigen::Vector3d(p.x(), p.y(), p.z()));
-    }
-    boxes.push_back(box);
-  }
-  int count = 0;
-  for (size_t a = 0; a < meshes.size(); ++a)
-    for (size_t b = a + 1; b < meshes.size(); ++b)
-      if (boxes[a].intersects(boxes[b]) &&
-          CGAL::Polygon_mesh_processing::do_intersect(
-              meshes[a], meshes[b], CGAL::parameters::do_overlap_test_of_bounded_sides(solids), CGAL::parameters::default_values()))
-        ++count;
-  return count;
 }
 
 struct PlacedTriangles {
@@ -284,21 +183,6 @@ int outside_cube(const std::vector<Mesh>& objects, const std::vector<PackInstanc
   return count;
 }
 
-// Instances that cross a container's surface or lie outside it, each shrunk by 1% of its size
-// about its centre first (at gap 0 objects may touch the surface): CGAL's exact tests. An instance
-// whose mesh does not meet the surface lies wholly on one side of it, as its first vertex does.
-int outside_container(const Mesh& container, const std::vector<Mesh>& objects, const std::vector<PackInstance>& instances) {
-  const SurfaceMesh walls = placed(container, Eigen::Matrix4d::Identity(), 0);
-  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
-  int count = 0;
-  for (const PackInstance& i : instances) {
-    const SurfaceMesh mesh = placed(objects[size_t(i.source)], i.matrix, 0);
-    count += CGAL::Polygon_mesh_processing::do_intersect(mesh, walls) ||
-             side(mesh.point(*mesh.vertices().begin())) != CGAL::ON_BOUNDED_SIDE;
-  }
-  return count;
-}
-
 double enclosed_volume(const Mesh& m) {
   double v = 0;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
@@ -326,7 +210,7 @@ class RandomSequential {
       const Eigen::Vector3d c(uniform(random_), uniform(random_), uniform(random_));
       instance.matrix.topRightCorner<3, 1>() = c;
       if (outside_cube(objects_, {instance})) continue;
-      const SurfaceMesh mesh = placed(objects_[size_t(source)], instance.matrix, 0);
+      const test::SurfaceMesh mesh = test::placed(objects_[size_t(source)], instance.matrix, 0);
       bool free = true;
       for (size_t j = 0; j < meshes_.size() && free; ++j)
         if ((centres_[j] - c).norm() < radius_[size_t(source)] + radius_[size_t(instances_[j].source)])
@@ -354,7 +238,7 @@ class RandomSequential {
   std::mt19937 random_;
   std::vector<double> radius_;
   std::vector<PackInstance> instances_;
-  std::vector<SurfaceMesh> meshes_;
+  std::vector<test::SurfaceMesh> meshes_;
   std::vector<Eigen::Vector3d> centres_;
 };
 
@@ -394,7 +278,7 @@ void surface_case(const char* name, const Mesh& base, const std::vector<Mesh>& t
   SurfacePackingOptions options;
   const PackResult result = pack_on_surface(base, tiles, options, progress);
   std::printf("| %-38s | %5zu | %6.1f%% | %7.1f | %4d |\n", name, result.instances.size(), 100 * result.coverage,
-              result.seconds, overlaps(tiles, result.instances, false));
+              result.seconds, test::overlapping_pairs(tiles, result.instances, 0.01, false));
   std::fflush(stdout);
 }
 
@@ -403,7 +287,7 @@ void container_case(const char* name, const std::vector<Mesh>& objects, int coun
   Progress progress;
   ContainerPackingOptions options;
   options.count = count;
-  const PackResult result = pack_in_container(cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   auto start = std::chrono::steady_clock::now();
   const double counted = random_sequential_counted(objects, count);
   const double counted_seconds = seconds_since(start);
@@ -412,7 +296,7 @@ void container_case(const char* name, const std::vector<Mesh>& objects, int coun
   const double saturated_seconds = seconds_since(start);
   const double better = std::max(counted, saturated);
   std::printf("| %-36s | %4d | %6.1f%% | %6.1f | %4d | %4d | %6.1f%% | %6.1f | %4d | %6.1f%% | %6.1f | %5.2f× |\n", name,
-              count, 100 * result.coverage, result.seconds, overlaps(objects, result.instances, true),
+              count, 100 * result.coverage, result.seconds, test::overlapping_pairs(objects, result.instances, 0, true),
               outside_cube(objects, result.instances), 100 * counted, counted_seconds, saturated_count,
               100 * saturated, saturated_seconds, better > 0 ? result.coverage / better : 0.0);
   std::fflush(stdout);
@@ -425,7 +309,7 @@ void non_convex_case(const char* name, const Mesh& container, const std::vector<
   options.count = count;
   const PackResult result = pack_in_container(container, objects, options, progress);
   std::printf("| %-36s | %4d | %6.1f%% | %6.1f | %4d | %4d |\n", name, count, 100 * result.coverage, result.seconds,
-              overlaps(objects, result.instances, true), outside_container(container, objects, result.instances));
+              test::overlapping_pairs(objects, result.instances, 0, true), test::objects_outside(container, objects, result.instances, 0));
   std::fflush(stdout);
 }
 
@@ -452,8 +336,8 @@ void gap_cases(const Mesh& sphere, const std::vector<Mesh>& tiles, double gap) {
     ContainerPackingOptions options;
     options.count = 100;
     options.gap = gap;
-    const std::vector<Mesh> balls{icosphere(2)};
-    gap_case("icospheres, gap", pack_in_container(cube(), balls, options, progress), balls, gap);
+    const std::vector<Mesh> balls{test::icosphere(2)};
+    gap_case("icospheres, gap", pack_in_container(test::unit_cube(), balls, options, progress), balls, gap);
   }
 }
 
@@ -463,7 +347,7 @@ void gap_cases(const Mesh& sphere, const std::vector<Mesh>& tiles, double gap) {
 void large_container_case(const Mesh& spot) {
   const char* name = "10 icospheres in spot.obj of 1.5M faces";
   if (std::string(name).find(only) == std::string::npos) return;
-  const Mesh container = subdivided(spot, 4);
+  const Mesh container = test::subdivided(spot, 4);
   std::vector<double> reports;
   const auto start = std::chrono::steady_clock::now();
   Progress progress([&](double) {
@@ -473,7 +357,7 @@ void large_container_case(const Mesh& spot) {
   ContainerPackingOptions options;
   options.count = 10;
   options.iterations = 2;
-  Mesh ball = icosphere(2);
+  Mesh ball = test::icosphere(2);
   ball.V *= 0.03 * (container.V.colwise().maxCoeff() - container.V.colwise().minCoeff()).norm();
   const PackResult result = pack_in_container(container, {ball}, options, progress);
   double longest = 0, previous = 0;
@@ -496,7 +380,7 @@ int main(int argc, char** argv) {
 
   std::printf("Tile mosaics (as many as fit, scale range 0.8–1.2, gap 0); overlaps: pairs meeting after a 1%% shrink\n\n");
   std::printf("| %-38s | tiles | cover   | seconds | over |\n|---|---|---|---|---|\n", "case");
-  const Mesh sphere = icosphere(4);
+  const Mesh sphere = test::icosphere(4);
   const std::vector<Mesh> convex = convex_tiles(6, 0.12, random);
   surface_case("convex tiles on a sphere", sphere, convex);
   const Mesh spot = shared ? normalised(read_mesh((meshes / "spot.obj").string()), 2.0) : Mesh{};
@@ -508,8 +392,8 @@ int main(int argc, char** argv) {
               "at its largest scale, and of as many as fit at Tessa's scale; ratio: Tessa / the better RSP\n\n");
   std::printf("| %-36s | n    | density | s      | over | out  | RSP     | s      | RSP max: n, density | s      | ratio  |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|\n", "case");
-  container_case("icospheres", {icosphere(2)}, 100);
-  std::vector<Mesh> mixed{torus(1.0, 0.4), normalised(icosphere(2), 2.0)};
+  container_case("icospheres", {test::icosphere(2)}, 100);
+  std::vector<Mesh> mixed{torus(1.0, 0.4), normalised(test::icosphere(2), 2.0)};
   mixed[1].V.col(0) *= 1.4;
   mixed[1].V.col(2) *= 0.7;
   if (shared) {
@@ -520,9 +404,9 @@ int main(int argc, char** argv) {
   std::printf("\nContainer packing in non-convex containers; out: objects that cross the container's surface or lie "
               "outside it, as they are\n\n");
   std::printf("| %-36s | n    | density | s      | over | out  |\n|---|---|---|---|---|---|\n", "case");
-  non_convex_case("icospheres in a torus", torus(1.0, 0.5), {icosphere(2)}, 40);
-  if (shared) non_convex_case("icospheres in spot.obj", spot, {icosphere(2)}, 60);
-  non_convex_case("tetrahedra in two spheres", two_spheres(), {from({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}},
+  non_convex_case("icospheres in a torus", torus(1.0, 0.5), {test::icosphere(2)}, 40);
+  if (shared) non_convex_case("icospheres in spot.obj", spot, {test::icosphere(2)}, 60);
+  non_convex_case("tetrahedra in two spheres", two_spheres(), {test::mesh_of({{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}},
                                                                     {{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}})}, 20);
   gap_cases(sphere, convex, 0.01);
   if (shared) {

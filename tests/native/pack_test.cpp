@@ -2,54 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/intersection.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
-
 #include <cmath>
 
+#include "placed_meshes.h"
 #include "test_support.h"
 
 namespace tessa {
 namespace {
-
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-
-// The mesh moved by an instance's matrix, shrunk by `shrink` (a fraction of its size) about its
-// centroid, as a CGAL mesh for the exact intersection test.
-SurfaceMesh placed(const Mesh& mesh, const PackInstance& instance, double shrink) {
-  Eigen::MatrixXd V = (instance.matrix.topLeftCorner<3, 3>() * mesh.V.transpose()).colwise() +
-                      instance.matrix.topRightCorner<3, 1>();
-  const Eigen::Vector3d centre = V.rowwise().mean();
-  V = ((V.colwise() - centre) * (1 - shrink)).colwise() + centre;
-  SurfaceMesh out;
-  std::vector<SurfaceMesh::Vertex_index> vertices;
-  for (Eigen::Index i = 0; i < V.cols(); ++i) vertices.push_back(out.add_vertex({V(0, i), V(1, i), V(2, i)}));
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    out.add_face(vertices[size_t(mesh.F(f, 0))], vertices[size_t(mesh.F(f, 1))], vertices[size_t(mesh.F(f, 2))]);
-  return out;
-}
-
-// Number of instance pairs whose meshes, each shrunk by `shrink` (1% unless told), intersect or
-// nest (CGAL's exact test).
-int overlapping_pairs(const std::vector<Mesh>& objects, const PackResult& result, double shrink = 0.01) {
-  std::vector<SurfaceMesh> meshes;
-  for (const PackInstance& instance : result.instances)
-    meshes.push_back(placed(objects[size_t(instance.source)], instance, shrink));
-  int pairs = 0;
-  for (size_t a = 0; a < meshes.size(); ++a)
-    for (size_t b = a + 1; b < meshes.size(); ++b)
-      if (CGAL::Polygon_mesh_processing::do_intersect(meshes[a], meshes[b])) ++pairs;
-  return pairs;
-}
-
-Mesh unit_cube() {
-  return test::mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}},
-                       {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}});
-}
 
 Mesh scaled(Mesh mesh, double factor) {
   mesh.V *= factor;
@@ -116,9 +75,9 @@ TEST(PackInContainer, CountedSpheresDoNotOverlapAndStayInside) {
   options.count = 8;
   options.iterations = 60;
   Progress progress;
-  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   ASSERT_EQ(result.instances.size(), 8u);
-  EXPECT_EQ(overlapping_pairs(objects, result), 0);
+  EXPECT_EQ(test::overlapping_pairs(objects, result.instances, 0.01, true), 0);
   for (const PackInstance& instance : result.instances) {
     EXPECT_EQ(instance.source, 0);
     EXPECT_NEAR(instance_scale(instance), result.scale, 1e-9);
@@ -141,7 +100,7 @@ TEST(PackInContainer, DrawsEvenlyAndKeepsTheGap) {
   options.iterations = 40;
   options.compression_sweeps = 300;  // the gap must hold through the compression too; a short one shows it
   Progress progress;
-  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   ASSERT_EQ(result.instances.size(), 9u);
   int first = 0;
   for (const PackInstance& instance : result.instances) first += instance.source == 0;
@@ -153,7 +112,7 @@ TEST(PackInContainer, DrawsEvenlyAndKeepsTheGap) {
     const double radius = instance_scale(instance) * objects[size_t(instance.source)].V.rowwise().norm().maxCoeff();
     instance.matrix.topLeftCorner<3, 3>() *= 1 + (0.01 - 0.01 * 2 * radius) / radius;
   }
-  EXPECT_EQ(overlapping_pairs(objects, inflated), 0);
+  EXPECT_EQ(test::overlapping_pairs(objects, inflated.instances, 0.01, true), 0);
 }
 
 TEST(PackInContainer, AsManyAsFitAtFullSize) {
@@ -163,12 +122,12 @@ TEST(PackInContainer, AsManyAsFitAtFullSize) {
   options.iterations = 60;
   options.compression_sweeps = 200;  // run for every count tried: kept short
   Progress progress;
-  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   EXPECT_GE(result.instances.size(), 6u);
   EXPECT_LE(result.instances.size(), 8u);
   EXPECT_EQ(result.scale, 1);
   for (const PackInstance& instance : result.instances) EXPECT_NEAR(instance_scale(instance), 1, 1e-12);
-  EXPECT_EQ(overlapping_pairs(objects, result), 0);
+  EXPECT_EQ(test::overlapping_pairs(objects, result.instances, 0.01, true), 0);
 }
 
 TEST(PackInContainer, CompressionInterlocksRings) {
@@ -181,11 +140,11 @@ TEST(PackInContainer, CompressionInterlocksRings) {
   options.iterations = 30;
   Progress progress;
   options.compression_sweeps = 0;
-  const PackResult hulls = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult hulls = pack_in_container(test::unit_cube(), objects, options, progress);
   options.compression_sweeps = 1000;
-  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   ASSERT_EQ(result.instances.size(), 6u);
-  EXPECT_EQ(overlapping_pairs(objects, result, 0.0), 0);
+  EXPECT_EQ(test::overlapping_pairs(objects, result.instances, 0.0, true), 0);
   for (const PackInstance& instance : result.instances) EXPECT_TRUE(inside_unit_cube(objects[0], instance));
   EXPECT_GT(result.coverage, 0.112);
   EXPECT_LT(hulls.coverage, 0.112);
@@ -205,21 +164,6 @@ void expect_repeatable(const Pack& pack) {
     EXPECT_EQ(a.instances[k].source, b.instances[k].source);
     EXPECT_EQ(a.instances[k].matrix, b.instances[k].matrix);
   }
-}
-
-// The number of objects of `result` that reach outside `container` (a vertex outside, or a face
-// meeting its surface), each shrunk by `shrink` (CGAL's exact tests).
-int objects_outside(const Mesh& container, const std::vector<Mesh>& objects, const PackResult& result, double shrink) {
-  const SurfaceMesh walls = placed(container, PackInstance{}, 0);
-  const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel> side(walls);
-  int outside = 0;
-  for (const PackInstance& instance : result.instances) {
-    const SurfaceMesh object = placed(objects[size_t(instance.source)], instance, shrink);
-    bool out = CGAL::Polygon_mesh_processing::do_intersect(object, walls);
-    for (const auto v : object.vertices()) out = out || side(object.point(v)) != CGAL::ON_BOUNDED_SIDE;
-    outside += out;
-  }
-  return outside;
 }
 
 // An L-shaped container: its convex hull holds the notch, whose walls only the container's own
@@ -243,8 +187,8 @@ PackResult pack_in_l_shaped_prism(int compression_sweeps) {
 TEST(PackInContainer, KeepsInsideANonConvexContainer) {
   const PackResult result = pack_in_l_shaped_prism(0);
   ASSERT_EQ(result.instances.size(), 24u);
-  EXPECT_EQ(overlapping_pairs(spheres_and_corner_tetrahedra(), result), 0);
-  EXPECT_EQ(objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result, 0.01), 0);
+  EXPECT_EQ(test::overlapping_pairs(spheres_and_corner_tetrahedra(), result.instances, 0.01, true), 0);
+  EXPECT_EQ(test::objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result.instances, 0.01), 0);
   EXPECT_GT(result.coverage, 0.2);
 }
 
@@ -253,8 +197,8 @@ TEST(PackInContainer, KeepsInsideANonConvexContainer) {
 TEST(PackInContainer, CompressesInANonConvexContainer) {
   const PackResult result = pack_in_l_shaped_prism(1000);
   ASSERT_EQ(result.instances.size(), 24u);
-  EXPECT_EQ(overlapping_pairs(spheres_and_corner_tetrahedra(), result, 0.0), 0);
-  EXPECT_EQ(objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result, 0.0), 0);
+  EXPECT_EQ(test::overlapping_pairs(spheres_and_corner_tetrahedra(), result.instances, 0.0, true), 0);
+  EXPECT_EQ(test::objects_outside(l_shaped_prism(), spheres_and_corner_tetrahedra(), result.instances, 0.0), 0);
   EXPECT_GT(result.coverage, 1.1 * pack_in_l_shaped_prism(0).coverage);
 }
 
@@ -267,7 +211,7 @@ TEST(PackInContainer, IsDeterministic) {
   options.compression_sweeps = 300;  // enough to cover the compression's random moves, short for the sanitizers
   expect_repeatable([&] {
     Progress progress;
-    return pack_in_container(unit_cube(), objects, options, progress);
+    return pack_in_container(test::unit_cube(), objects, options, progress);
   });
 }
 
@@ -280,26 +224,26 @@ TEST(PackInContainer, ShowsEachLayoutAndStopsWhenThePreviewThrows) {
   options.on_layout = [&](const PackResult& layout) { layouts.push_back(layout); };
   Progress progress;
   const std::vector<Mesh> objects{test::icosphere(1)};
-  const PackResult result = pack_in_container(unit_cube(), objects, options, progress);
+  const PackResult result = pack_in_container(test::unit_cube(), objects, options, progress);
   ASSERT_GE(layouts.size(), size_t(options.iterations / 2));
   for (const PackResult& layout : layouts) {
     ASSERT_EQ(layout.instances.size(), 6u);
-    EXPECT_EQ(overlapping_pairs(objects, layout), 0);
+    EXPECT_EQ(test::overlapping_pairs(objects, layout.instances, 0.01, true), 0);
   }
   // The best layout shown is the result.
   double best = 0;
   for (const PackResult& layout : layouts) best = std::max(best, layout.scale);
   EXPECT_EQ(result.scale, best);
   options.on_layout = [](const PackResult&) { throw std::runtime_error("preview closed"); };
-  EXPECT_THROW(pack_in_container(unit_cube(), objects, options, progress), std::runtime_error);
+  EXPECT_THROW(pack_in_container(test::unit_cube(), objects, options, progress), std::runtime_error);
 }
 
 TEST(PackInContainer, RejectsBadInput) {
   Progress progress;
   ContainerPackingOptions options;
   options.count = 4;
-  test::expect_input_error([&] { pack_in_container(unit_cube(), {}, options, progress); }, "no objects");
-  Mesh open = unit_cube();
+  test::expect_input_error([&] { pack_in_container(test::unit_cube(), {}, options, progress); }, "no objects");
+  Mesh open = test::unit_cube();
   open.F.conservativeResize(open.F.rows() - 1, 3);
   test::expect_input_error([&] { pack_in_container(open, {test::icosphere(1)}, options, progress); }, "not closed");
   // Half of its faces flipped (as meshes from modelling often are): the packing searched for minutes.
@@ -312,13 +256,13 @@ TEST(PackInContainer, RejectsBadInput) {
   ContainerPackingOptions quick = options;
   quick.iterations = 5;
   EXPECT_EQ(pack_in_container(inward, {test::icosphere(1)}, quick, progress).instances.size(), 4u);
-  test::expect_input_error([&] { pack_in_container(unit_cube(), {test::unit_square_grid(3)}, options, progress); },
+  test::expect_input_error([&] { pack_in_container(test::unit_cube(), {test::unit_square_grid(3)}, options, progress); },
                            "flat");
   options.count = 0;
   test::expect_input_error(
-      [&] { pack_in_container(unit_cube(), {scaled(test::icosphere(1), 2.0)}, options, progress); }, "cannot fit");
+      [&] { pack_in_container(test::unit_cube(), {scaled(test::icosphere(1), 2.0)}, options, progress); }, "cannot fit");
   options.gap = -1;
-  test::expect_input_error([&] { pack_in_container(unit_cube(), {test::icosphere(1)}, options, progress); }, "gap");
+  test::expect_input_error([&] { pack_in_container(test::unit_cube(), {test::icosphere(1)}, options, progress); }, "gap");
 }
 
 TEST(PackOnSurface, TilesCoverTheSphereWithoutOverlap) {
@@ -329,7 +273,7 @@ TEST(PackOnSurface, TilesCoverTheSphereWithoutOverlap) {
   Progress progress;
   const PackResult result = pack_on_surface(sphere, tiles, options, progress);
   ASSERT_GT(result.instances.size(), 20u);
-  EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+  EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 0.01, false), 0);
   for (const PackInstance& instance : result.instances) {
     const double s = instance_scale(instance);
     EXPECT_GE(s, options.min_scale - 1e-12);
@@ -359,7 +303,7 @@ TEST(PackOnSurface, GrowsTilesAgainstTheirNeighbours) {
   for (const auto& [tiles, least] : {std::pair{convex, 0.8}, std::pair{stars, 0.6}}) {
     const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
     EXPECT_GT(result.coverage, least);
-    EXPECT_EQ(overlapping_pairs(tiles, result, 1e-6), 0);
+    EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 1e-6, false), 0);
     for (const PackInstance& instance : result.instances) {
       EXPECT_GE(instance_scale(instance), options.min_scale - 1e-12);
       EXPECT_LE(instance_scale(instance), options.max_scale + 1e-12);
@@ -380,7 +324,7 @@ TEST(PackOnSurface, InsertsTilesIntoTheHoles) {
   Progress progress;
   const PackResult result = pack_on_surface(test::icosphere(3), tiles, options, progress);
   EXPECT_GT(result.instances.size(), 263u);
-  EXPECT_EQ(overlapping_pairs(tiles, result, 1e-6), 0);
+  EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 1e-6, false), 0);
   for (const PackInstance& instance : result.instances) EXPECT_NEAR(instance_scale(instance), 1, 1e-12);
 }
 
@@ -400,7 +344,7 @@ TEST(PackOnSurface, CountedTilesShareOneScaleRange) {
     EXPECT_GE(instance_scale(instance), 0.8 * result.scale - 1e-12);
     EXPECT_LE(instance_scale(instance), 1.2 * result.scale + 1e-12);
   }
-  EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+  EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 0.01, false), 0);
 }
 
 // Twenty tetrahedra standing on a corner of their footprint, as tall as they are wide, lean over
@@ -417,7 +361,7 @@ TEST(PackOnSurface, TallCountedTilesShrinkTogether) {
     const PackResult result = pack_on_surface(test::icosphere(2), tiles, options, progress);
     ASSERT_EQ(result.instances.size(), 20u);
     EXPECT_GT(result.coverage, 0.3);
-    EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+    EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 0.01, false), 0);
   }
 }
 
@@ -435,7 +379,7 @@ TEST(PackOnSurface, AlignsTilesWithTheLeastCurvature) {
   ASSERT_GT(result.instances.size(), 20u);
   for (const PackInstance& instance : result.instances)
     EXPECT_GT(std::abs(instance.matrix.topLeftCorner<3, 3>().col(0).normalized().z()), 0.99);
-  EXPECT_EQ(overlapping_pairs(tiles, result), 0);
+  EXPECT_EQ(test::overlapping_pairs(tiles, result.instances, 0.01, false), 0);
 }
 
 TEST(PackOnSurface, ShowsALayoutAfterEachIteration) {

@@ -1,6 +1,7 @@
 // What the native tests share: meshes they build themselves (with known counts, topology and
-// quality), access to the shared public test meshes (absent in a fresh clone: tests that need them
-// skip), temporary files, and the check that an input is rejected with a message naming the problem.
+// quality; the simplest in shapes.h, which the benchmarks share), access to the shared public test
+// meshes (absent in a fresh clone: tests that need them skip), temporary files, and the check that
+// an input is rejected with a message naming the problem.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,23 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "shapes.h"
 #include "tessa/mesh.h"
 #include "tessa/quality.h"
 
 namespace tessa::test {
-
-Mesh mesh_of(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::array<int, 3>>& faces);
-
-// The union of the meshes, as separate components.
-Mesh disjoint_union(const std::vector<Mesh>& parts);
-
-// A copy of `mesh` moved by `offset`.
-Mesh translated(const Mesh& mesh, const Eigen::Vector3d& offset);
-
-Mesh tetrahedron();
-
-// The icosahedron on the unit sphere, each triangle split into 4 `subdivisions` times.
-Mesh icosphere(int subdivisions);
 
 // A grid of nu × nv quads, each split in two, over (u, v) in [0, 1]²; `wrap_u` / `wrap_v` identify
 // the opposite sides of the parameter square, so that the grid closes into a tube or a torus.
