@@ -43,14 +43,24 @@ using Delaunay = CGAL::Delaunay_triangulation_3<
 constexpr size_t kBatch = 50'000;
 
 // CGAL's parallel insertion locks the region it changes, and a thread that finds it locked gives up
-// and tries again: when other programs hold the cores, the system can put a holder aside in the
-// middle of an insertion while the other thread retries. With two other processes spinning on the
-// two cores, a first batch of 50,000 random torus samples took 10.2 s on two threads, which got 0.58
-// of a core between them. So each batch on several threads measures the CPU time it got per second:
-// one that got less than kFairShare of its threads' time makes the next batches run on as many
-// threads as it got (one: sequentially, as fast as ever). The first batch, and every kProbeEvery-th
-// while fewer threads run, is a short one of kProbeBatch points on every thread, which finds out
-// whether the cores are free (again) at little cost.
+// and tries again. Two things make that slower than one thread:
+// - Other programs holding the cores: the system can put a holder aside in the middle of an
+//   insertion while the other thread retries. With two other processes spinning on the two cores, a
+//   first batch of 50,000 random torus samples took 10.2 s on two threads, which got 0.58 of a core
+//   between them. So each batch on several threads measures the CPU time it got per second: one that
+//   got less than kFairShare of its threads' time makes the next batches run on as many threads as it
+//   got (one: sequentially, as fast as ever).
+// - Vertices with very many neighbours, which every insertion nearby changes: Crust's poles of a
+//   tube-like or round shape, near its medial axis. The threads then contend for the same locks
+//   while the CPU stays busy: Crust's triangulation of 20,000 random torus samples and their poles
+//   took 1.25 s on one thread and 1.5–7.8 s on two.
+// So every kProbeEvery batches, a short batch of kProbeBatch points on every thread measures the CPU
+// time the threads get, a short one on one thread the points it inserts per second, and the next, a
+// full batch on as many threads as got their share, its points per second beside it. When the one
+// thread was faster, the batches up to the next probes run on one thread. (A short
+// batch on several threads is no measure of their speed: its points lie close together, and the
+// threads contend for them. Full batches vary too, 90,000–270,000 points a second on two threads
+// through a million samples of the bunny, against 130,000–170,000 on one.)
 constexpr double kFairShare = 0.7;
 constexpr int kProbeEvery = 10;
 constexpr size_t kProbeBatch = 5'000;
@@ -75,20 +85,23 @@ void insert_in_batches(Triangulation& dt, std::vector<std::pair<Point, int>>& in
     ~RestoreLocks() { triangulation.set_lock_data_structure(saved); }
   } restore{dt, locks};  // also when a check throws
   const int most = locks ? tbb::this_task_arena::max_concurrency() : 1;
-  int threads = most, since_probe = 0;
-  for (size_t begin = 0; begin < input.size();) {
-    const bool probe = most > 1 && (begin == 0 || (threads < most && ++since_probe >= kProbeEvery));
-    const int used = probe ? most : threads;
-    const size_t end = std::min(input.size(), begin + (probe ? kProbeBatch : kBatch));
+  int threads = most;
+  double sequential_rate = 0;  // points a second in the last short batch on one thread
+  for (size_t begin = 0, batch = 0; begin < input.size(); ++batch) {
+    const int step = most > 1 ? int(batch % kProbeEvery) : -1;  // 0, 1, 2: the probes
+    const int used = step == 0 ? most : step == 1 ? 1 : threads;
+    const size_t end = std::min(input.size(), begin + (step == 0 || step == 1 ? kProbeBatch : kBatch));
     const auto start = std::chrono::steady_clock::now();
     const double cpu = process_cpu_seconds();
     dt.set_lock_data_structure(used > 1 ? locks : nullptr);
     tbb::task_arena(used).execute([&] { dt.insert(input.begin() + long(begin), input.begin() + long(end)); });
+    const double seconds = std::max(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1e-6);
+    const double rate = double(end - begin) / seconds;
+    if (step == 1) sequential_rate = rate;
     if (used > 1) {
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double cores = (process_cpu_seconds() - cpu) / std::max(seconds, 1e-6);
+      const double cores = (process_cpu_seconds() - cpu) / seconds;
       threads = cores >= kFairShare * used ? used : std::max(1, int(std::lround(cores)));
-      if (probe) since_probe = 0;
+      if (step == 2 && rate < sequential_rate) threads = 1;
     }
     begin = end;
     progress.report(0.8 * double(end) / double(input.size()));
