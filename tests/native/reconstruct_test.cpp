@@ -500,13 +500,20 @@ TEST(ReconstructInput, RefusedWhenTheTriangulationOutgrowsTheMemory) {
   expect_closed_manifold(run(sphere_samples(100'000, 1.0), options), 0);
 }
 
-// Crust's poles of a torus lie near the tube's axis, and the triangulation of the samples and their
-// poles grows to many times the samples' cells; stopped there, though the samples' triangulation
-// (about 400 MB) and the check up front (600 MB) pass.
-TEST(ReconstructInput, CrustRefusedWhenThePolesTriangulationOutgrowsTheMemory) {
+// Crust's poles of a torus crowd the tube's axis, and in the triangulation of the samples and their
+// poles each of the crowd linked to a ring of samples: 10 million cells for 100,000 random samples,
+// refused past 650 MB. Spaced (crust.h), they make about 6.5 cells a point, and the reconstruction
+// stays within the 600 MB its check up front asks for.
+TEST(ReconstructInput, CrustPolesOfATorusStayWithinTheMemoryAskedUpFront) {
   ReconstructOptions options = exact_points(ReconstructMethod::crust);
-  options.max_memory_bytes = 6.5e8;
-  test::expect_input_error([&] { run(random_torus_samples(100'000), options); }, "of the points and their poles");
+  options.max_memory_bytes = 6e8;
+  const ReconstructResult r = run(random_torus_samples(100'000), options);
+  const Topology t = mesh_topology(r.mesh.F, r.mesh.V.rows());
+  EXPECT_EQ(t.nonmanifold_edges, 0);
+  EXPECT_EQ(t.components, 1);
+  ASSERT_TRUE(t.genus.has_value());
+  EXPECT_EQ(*t.genus, 1);
+  EXPECT_GT(r.mesh.F.rows(), 199'000);
 }
 
 TEST(ReconstructInput, InvalidOptions) {

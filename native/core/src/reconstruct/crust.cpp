@@ -3,6 +3,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <numeric>
+
+#include "tessa/nearest_neighbors.h"
 
 namespace tessa::reconstruction {
 namespace {
@@ -19,6 +22,38 @@ std::pair<int, int> find_facet(const Tetrahedralization& t, int a, int b, int c)
   return {-1, -1};
 }
 
+// The centres of the cells in `cells` (poles), without those within kPoleSpacing of their own
+// radius of a centre of a larger cell already kept: largest first, each kept pole leaves out the
+// smaller ones that close to it.
+constexpr double kPoleSpacing = 0.05;
+
+std::vector<Eigen::Vector3d> spaced_poles(const Tetrahedralization& t, const std::vector<int>& cells) {
+  const int m = int(cells.size());
+  PointIndex<3>::Points centres(m, 3);
+  std::vector<double> radius(cells.size());
+  for (int i = 0; i < m; ++i) {
+    const int c = cells[size_t(i)];
+    centres.row(i) = t.centers[size_t(c)].transpose();
+    radius[size_t(i)] = (t.centers[size_t(c)] - t.points[size_t(t.cells[size_t(c)][0])]).norm();
+  }
+  std::vector<int> order(cells.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return radius[size_t(a)] > radius[size_t(b)]; });
+  const PointIndex<3> index(centres);
+  std::vector<char> left_out(cells.size(), 0);
+  std::vector<std::pair<uint32_t, double>> near;
+  std::vector<Eigen::Vector3d> kept;
+  for (const int i : order) {
+    if (left_out[size_t(i)]) continue;
+    kept.push_back(centres.row(i).transpose());
+    const double reach = kPoleSpacing * radius[size_t(i)];
+    index.within(centres.row(i).data(), reach * reach, near);
+    for (const auto& [j, squared] : near)
+      if (squared < kPoleSpacing * kPoleSpacing * radius[j] * radius[j]) left_out[j] = 1;
+  }
+  return kept;
+}
+
 }  // namespace
 
 FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progress& progress,
@@ -31,7 +66,7 @@ FacetSet crust_triangles(const Tetrahedralization& t, const Poles& poles, Progre
   std::sort(pole_cells.begin(), pole_cells.end());
   pole_cells.erase(std::unique(pole_cells.begin(), pole_cells.end()), pole_cells.end());
   std::vector<Eigen::Vector3d> points = t.points;
-  for (int c : pole_cells) points.push_back(t.centers[c]);
+  for (const Eigen::Vector3d& pole : spaced_poles(t, pole_cells)) points.push_back(pole);
 
   Tetrahedralization with_poles;
   {

@@ -79,7 +79,9 @@ void require_memory(double needed, double limit, long long n, const std::string&
 // 1.52 GB for the bunny's: 95 bytes a point for each cell a point beyond, kBytesPerCell with the
 // margin of the figure for the bunny (2200 bytes a point against 1520 measured). Crust's
 // triangulation of the samples and their poles made 5.9 cells a point on the bunny (17.6 million
-// for a million samples; 3.95 GB in all), but on a torus its poles near the tube's axis made 91.
+// for a million samples; 3.95 GB in all), and on a torus, whose poles crowd the tube's axis, 91,
+// until the crowd was spaced (crust.h): now 12.2 million cells for the million bunny samples and
+// their poles, and 6.5 cells a point on the torus.
 constexpr double kCoconeBytesPerPoint = 2200, kEvenCellsPerPoint = 7, kBytesPerCell = 150;
 
 // The memory Cocone, and Crust before its second triangulation, needs at its peak on n points whose
