@@ -503,8 +503,8 @@ TEST(ReconstructInput, RefusedWhenTheTriangulationOutgrowsTheMemory) {
 // Crust's poles of a torus crowd the tube's axis, and in the triangulation of the samples and their
 // poles each of the crowd linked to a ring of samples: 10 million cells for 100,000 random samples,
 // refused past 650 MB. Spaced (crust.h), they make about 6.5 cells a point, and the reconstruction
-// stays within the 600 MB its check up front asks for.
-TEST(ReconstructInput, CrustPolesOfATorusStayWithinTheMemoryAskedUpFront) {
+// passes every check within 600 MB.
+TEST(ReconstructInput, CrustPolesOfATorusStayWithinTheirMemory) {
   ReconstructOptions options = exact_points(ReconstructMethod::crust);
   options.max_memory_bytes = 6e8;
   const ReconstructResult r = run(random_torus_samples(100'000), options);

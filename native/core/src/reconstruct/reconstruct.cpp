@@ -215,7 +215,8 @@ ReconstructMethod method_from_name(const std::string& name) {
 double reconstruct_memory_bytes(long long n, ReconstructMethod method) {
   switch (method) {
     case ReconstructMethod::cocone: return double(n) * kCoconeBytesPerPoint;
-    case ReconstructMethod::crust: return double(n) * 6000.0;
+    // Its peak: 2.60 GB on a million samples of the bunny, 3.17 GB on a million random ones of a torus.
+    case ReconstructMethod::crust: return double(n) * 4000.0;
     case ReconstructMethod::advancing_front: return double(n) * 1500.0;
     case ReconstructMethod::poisson: return double(n) * 4000.0;
   }
