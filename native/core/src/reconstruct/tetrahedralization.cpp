@@ -52,15 +52,15 @@ constexpr size_t kBatch = 50'000;
 //   got (one: sequentially, as fast as ever).
 // - Vertices with very many neighbours, which every insertion nearby changes: Crust's poles of a
 //   tube-like or round shape, near its medial axis. The threads then contend for the same locks
-//   while the CPU stays busy: Crust's triangulation of 20,000 random torus samples and their poles
-//   took 1.25 s on one thread and 1.5–7.8 s on two.
+//   while the CPU stays busy: Crust's triangulation of 20,000 random samples of a sphere and their
+//   pole (the one at the centre, crust.h) took 0.27 s on one thread and 6.7 s on two.
 // So every kProbeEvery batches, a short batch of kProbeBatch points on every thread measures the CPU
 // time the threads get, a short one on one thread the points it inserts per second, and the next, a
 // full batch on as many threads as got their share, its points per second beside it. When the one
-// thread was faster, the batches up to the next probes run on one thread. (A short
-// batch on several threads is no measure of their speed: its points lie close together, and the
-// threads contend for them. Full batches vary too, 90,000–270,000 points a second on two threads
-// through a million samples of the bunny, against 130,000–170,000 on one.)
+// thread was faster, the batches up to the next probes run on one thread. (A short batch on several
+// threads is no measure of their speed: its points lie close together, and the threads contend for
+// them. Full batches vary too: 48,000–268,000 points a second on two threads through a million
+// samples of the bunny, against 117,000–173,000 on one.)
 constexpr double kFairShare = 0.7;
 constexpr int kProbeEvery = 10;
 constexpr size_t kProbeBatch = 5'000;
