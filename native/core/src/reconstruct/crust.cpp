@@ -28,6 +28,7 @@ std::pair<int, int> find_facet(const Tetrahedralization& t, int a, int b, int c)
 constexpr double kPoleSpacing = 0.05;
 
 std::vector<Eigen::Vector3d> spaced_poles(const Tetrahedralization& t, const std::vector<int>& cells) {
+  if (cells.empty()) return {};
   const int m = int(cells.size());
   PointIndex<3>::Points centres(m, 3);
   std::vector<double> radius(cells.size());
