@@ -1,7 +1,7 @@
 
 # Surface reconstruction: Cocone, Crust, Advancing Front and Poisson on the shared meshes (RESULTS.md).
 add_executable(bench_reconstruct bench_reconstruct.cpp)
-target_link_libraries(bench_reconstruct PRIVATE tessa_core)
+target_link_libraries(bench_reconstruct PRIVATE tessa_test_support)
 target_compile_definitions(bench_reconstruct PRIVATE TESSA_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
 
 # Packing: tile coverage on surfaces, density in a cube, against random sequential placement (RESULTS.md).

@@ -24,10 +24,7 @@
 #include <string>
 #include <vector>
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include "busy_processes.h"
 #include "tessa/errors.h"
 #include "tessa/io.h"
 #include "tessa/quality.h"
@@ -50,29 +47,6 @@ double peak_memory_bytes() {
   return 0;
 }
 void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
-// Child processes that spin until this goes out of scope: the load of other programs.
-class BusyProcesses {
- public:
-  explicit BusyProcesses(int count) {
-    for (int k = 0; k < count; ++k) {
-      const pid_t pid = fork();
-      if (pid == 0)
-        for (volatile unsigned long spin = 0;; ++spin) {
-        }
-      children_.push_back(pid);
-    }
-  }
-  ~BusyProcesses() {
-    for (pid_t pid : children_) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-
- private:
-  std::vector<pid_t> children_;
-};
 
 std::string busy_text(int busy) {
   return busy > 0 ? ", " + std::to_string(busy) + " other processes spinning meanwhile" : "";
@@ -254,7 +228,7 @@ int scale_run(const std::string& folder, const std::string& mesh_name, long long
   reset_peak_memory();
   const double before = peak_memory_bytes();
   Progress progress;
-  const BusyProcesses load(busy);
+  const test::BusyProcesses load(busy);
   const auto start = std::chrono::steady_clock::now();
   try {
     const ReconstructResult r = reconstruct(points, options, progress);

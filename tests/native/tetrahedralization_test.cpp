@@ -9,15 +9,12 @@
 
 #include <Eigen/Geometry>
 
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <random>
 #include <set>
 #include <thread>
 
+#include "busy_processes.h"
 #include "reconstruct/tetrahedralization.h"
 #include "tessa/progress.h"
 
@@ -110,19 +107,10 @@ TEST(Tetrahedralization, CosphericalLatticeGivesCanonicalCellsWhateverTheThreadC
 TEST(Tetrahedralization, SameCellsWhenOtherProgramsHoldTheCores) {
   const auto points = random_points(120'000);
   const Tetrahedralization free = on_threads(points, 2);
-  std::vector<pid_t> busy;
-  for (unsigned k = 0; k < std::max(2u, std::thread::hardware_concurrency()); ++k) {
-    const pid_t pid = fork();
-    if (pid == 0)
-      for (volatile unsigned long spin = 0;; ++spin) {
-      }
-    busy.push_back(pid);
-  }
-  const Tetrahedralization loaded = on_threads(points, 2);
-  for (pid_t pid : busy) {
-    kill(pid, SIGKILL);
-    waitpid(pid, nullptr, 0);
-  }
+  const Tetrahedralization loaded = [&] {
+    const test::BusyProcesses load(int(std::max(2u, std::thread::hardware_concurrency())));
+    return on_threads(points, 2);
+  }();
   EXPECT_EQ(free.cells, loaded.cells);
   EXPECT_EQ(free.neighbors, loaded.neighbors);
 }

@@ -22,32 +22,31 @@ std::pair<int, int> find_facet(const Tetrahedralization& t, int a, int b, int c)
   return {-1, -1};
 }
 
-// The centres of the cells in `cells` (poles), without those within kPoleSpacing of their own
-// radius of a centre of a larger cell already kept: largest first, each kept pole leaves out the
-// smaller ones that close to it.
+// The centres of the cells in `cells` (poles), largest polar ball first, each kept one leaving out
+// the smaller ones closer to it than kPoleSpacing of their own radius.
 constexpr double kPoleSpacing = 0.05;
 
 std::vector<Eigen::Vector3d> spaced_poles(const Tetrahedralization& t, const std::vector<int>& cells) {
   if (cells.empty()) return {};
-  const int m = int(cells.size());
-  PointIndex<3>::Points centres(m, 3);
-  std::vector<double> radius(cells.size());
-  for (int i = 0; i < m; ++i) {
-    const int c = cells[size_t(i)];
-    centres.row(i) = t.centers[size_t(c)].transpose();
-    radius[size_t(i)] = (t.centers[size_t(c)] - t.points[size_t(t.cells[size_t(c)][0])]).norm();
+  const size_t m = cells.size();
+  PointIndex<3>::Points centres(Eigen::Index(m), 3);
+  std::vector<double> radius(m);
+  for (size_t i = 0; i < m; ++i) {
+    const auto& cell = t.cells[size_t(cells[i])];
+    centres.row(Eigen::Index(i)) = t.centers[size_t(cells[i])].transpose();
+    radius[i] = (t.centers[size_t(cells[i])] - t.points[size_t(cell[0])]).norm();
   }
-  std::vector<int> order(cells.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return radius[size_t(a)] > radius[size_t(b)]; });
+  std::vector<uint32_t> order(m);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return radius[a] > radius[b]; });
   const PointIndex<3> index(centres);
-  std::vector<char> left_out(cells.size(), 0);
+  std::vector<char> left_out(m, 0);
   std::vector<std::pair<uint32_t, double>> near;
   std::vector<Eigen::Vector3d> kept;
-  for (const int i : order) {
-    if (left_out[size_t(i)]) continue;
+  for (const uint32_t i : order) {
+    if (left_out[i]) continue;
     kept.push_back(centres.row(i).transpose());
-    const double reach = kPoleSpacing * radius[size_t(i)];
+    const double reach = kPoleSpacing * radius[i];
     index.within(centres.row(i).data(), reach * reach, near);
     for (const auto& [j, squared] : near)
       if (squared < kPoleSpacing * kPoleSpacing * radius[j] * radius[j]) left_out[j] = 1;

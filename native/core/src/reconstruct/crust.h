@@ -8,7 +8,7 @@
 // are the poles within 5% of their polar ball's radius of a pole with a larger ball: near the medial
 // axis of a tube or a round shape, thousands of poles crowd a curve or a point, and in the
 // triangulation each of them links to a whole ring of samples (a million cells for 20,000 random
-// samples of a torus, half a million without the crowd), while the crowd's medial balls are all but
+// samples of a torus, 156,000 with the crowd spaced), while the crowd's medial balls are all but
 // the same.
 #pragma once
 
